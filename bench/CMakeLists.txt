@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB MPCFLOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mpcflow-bench ${MPCFLOW_BENCH_SOURCES})
+target_link_libraries(mpcflow-bench PRIVATE mpcflow_lib benchmark::benchmark)
+set_target_properties(mpcflow-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+# One test binary holds every test file; new tests are picked up without editing this list.
+file(GLOB MPCFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mpcflow-tests ${MPCFLOW_TEST_SOURCES})
+target_link_libraries(mpcflow-tests PRIVATE mpcflow_lib mpcflow_reference GTest::gtest)
+target_compile_definitions(mpcflow-tests PRIVATE MPCFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Fast tests run at 1 and 2 OpenMP threads (the kernels must not depend on the thread count);
+# the physics validations ("Physics*") run once at 2 threads, as separate ctest entries so
+# ctest -j2 overlaps them.
+foreach(nt 1 2)
+  add_test(NAME unit-omp${nt} COMMAND mpcflow-tests --gtest_filter=-Physics*:*/Physics*)
+  set_tests_properties(unit-omp${nt} PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=${nt};OMP_PROC_BIND=false" TIMEOUT 900)
+endforeach()
+add_test(NAME physics COMMAND mpcflow-tests --gtest_filter=Physics*:*/Physics*)
+set_tests_properties(physics PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false"
+  TIMEOUT 1200)
+
+# End-to-end: the CLI on its scenes, bad input rejected without output.
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpcflow>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
