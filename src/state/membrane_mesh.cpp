@@ -1,0 +1,125 @@
+#include "src/state/membrane_mesh.hpp"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace mpcflow {
+namespace {
+using P = std::array<double, 3>;
+P sub(P a, P b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+P crs(P a, P b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double dt(P a, P b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double orient(const std::vector<P>& p, const std::array<int, 3>& f, int q) {
+  return dt(crs(sub(p[f[1]], p[f[0]]), sub(p[f[2]], p[f[0]])), sub(p[q], p[f[0]]));
+}
+
+// Incremental convex hull of points in convex position (all on a sphere): each point removes
+// the faces it sees and closes the hole with a fan over the horizon edges, which keeps every
+// face's orientation outward.
+std::vector<std::array<int, 3>> sphere_hull(const std::vector<P>& p) {
+  const int n = int(p.size());
+  const int t[4] = {0, n / 3, (2 * n) / 3, n - 1};
+  std::vector<std::array<int, 3>> faces = {{t[0], t[1], t[2]}, {t[0], t[3], t[1]},
+                                           {t[1], t[3], t[2]}, {t[2], t[3], t[0]}};
+  if (std::fabs(orient(p, faces[0], t[3])) < 1e-12) throw std::runtime_error("sphere mesh: degenerate seed tetrahedron");
+  if (orient(p, faces[0], t[3]) > 0)
+    for (auto& f : faces) std::swap(f[1], f[2]);
+  std::vector<char> alive(4, 1);
+  for (int q = 0; q < n; ++q) {
+    if (q == t[0] || q == t[1] || q == t[2] || q == t[3]) continue;
+    std::map<std::pair<int, int>, int> visible_edges;
+    std::vector<int> visible;
+    for (int f = 0; f < int(faces.size()); ++f) {
+      if (!alive[f] || orient(p, faces[f], q) <= 1e-14) continue;
+      visible.push_back(f);
+      for (int k = 0; k < 3; ++k) visible_edges[{faces[f][k], faces[f][(k + 1) % 3]}] = f;
+    }
+    if (visible.empty()) throw std::runtime_error("sphere mesh: point " + std::to_string(q) + " inside hull");
+    for (int f : visible) alive[f] = 0;
+    for (const auto& e : visible_edges) {
+      if (visible_edges.count({e.first.second, e.first.first})) continue;  // interior edge
+      faces.push_back({e.first.first, e.first.second, q});
+      alive.push_back(1);
+    }
+  }
+  std::vector<std::array<int, 3>> out;
+  for (int f = 0; f < int(faces.size()); ++f)
+    if (alive[f]) out.push_back(faces[f]);
+  return out;
+}
+}  // namespace
+
+MembraneMesh make_sphere_mesh(int n, double radius) {
+  if (n < 4) throw std::invalid_argument("sphere mesh: need at least 4 vertices, got " + std::to_string(n));
+  MembraneMesh m;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z), phi = golden * i;
+    m.x.push_back({radius * r * std::cos(phi), radius * r * std::sin(phi), radius * z});
+  }
+  std::vector<P> unit(m.x.size());
+  for (int i = 0; i < n; ++i) unit[i] = {m.x[i][0] / radius, m.x[i][1] / radius, m.x[i][2] / radius};
+  m.triangles = sphere_hull(unit);
+  m.vertex_offset = {0, n};
+  m.triangle_offset = {0, int(m.triangles.size())};
+  check_closed_surface(m);
+  return m;
+}
+
+double sphere_radius_for_triangle_area(int n, double s0) {
+  // A unit-sphere mesh has a little less area than 4 pi; measure it instead of assuming.
+  const MembraneMesh unit = make_sphere_mesh(n, 1.0);
+  return std::sqrt(s0 * double(unit.triangles.size()) / mesh_area(unit));
+}
+
+double mesh_area(const MembraneMesh& mesh) {
+  double a = 0;
+  for (const auto& t : mesh.triangles) {
+    const P c = crs(sub(mesh.x[t[1]], mesh.x[t[0]]), sub(mesh.x[t[2]], mesh.x[t[0]]));
+    a += 0.5 * std::sqrt(dt(c, c));
+  }
+  return a;
+}
+
+void deform_to_oblate(MembraneMesh& mesh, double axis_ratio) {
+  const double a0 = mesh_area(mesh);
+  for (auto& p : mesh.x) p[2] *= axis_ratio;
+  const double s = std::sqrt(a0 / mesh_area(mesh));
+  for (auto& p : mesh.x)
+    for (double& c : p) c *= s;
+}
+
+void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<double, 3> shift) {
+  const int v0 = mesh.n_vertices();
+  for (const auto& p : one.x) mesh.x.push_back({p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]});
+  for (const auto& t : one.triangles) mesh.triangles.push_back({t[0] + v0, t[1] + v0, t[2] + v0});
+  mesh.vertex_offset.push_back(mesh.n_vertices());
+  mesh.triangle_offset.push_back(int(mesh.triangles.size()));
+}
+
+void check_closed_surface(const MembraneMesh& mesh) {
+  for (int m = 0; m < mesh.n_membranes(); ++m) {
+    std::map<std::pair<int, int>, int> directed;
+    for (int t = mesh.triangle_offset[m]; t < mesh.triangle_offset[m + 1]; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+        if (a < mesh.vertex_offset[m] || a >= mesh.vertex_offset[m + 1])
+          throw std::runtime_error("mesh: triangle " + std::to_string(t) + " leaves membrane " + std::to_string(m));
+        if (++directed[{a, b}] > 1)
+          throw std::runtime_error("mesh: directed edge " + std::to_string(a) + "-" + std::to_string(b) + " twice");
+      }
+    for (const auto& e : directed)
+      if (!directed.count({e.first.second, e.first.first}))
+        throw std::runtime_error("mesh: edge " + std::to_string(e.first.first) + "-" +
+                                 std::to_string(e.first.second) + " in one triangle only");
+    const long nv = mesh.vertex_offset[m + 1] - mesh.vertex_offset[m];
+    const long nf = mesh.triangle_offset[m + 1] - mesh.triangle_offset[m];
+    const long ne = long(directed.size()) / 2;
+    if (nv - ne + nf != 2)
+      throw std::runtime_error("mesh: Euler characteristic " + std::to_string(nv - ne + nf) + " != 2");
+  }
+}
+}  // namespace mpcflow

@@ -1,0 +1,31 @@
+#pragma once
+// Host-side membrane meshes (double precision): closed triangulated spheres built from
+// Fibonacci points and their convex hull, deformation to an oblate ellipsoid, and copies of one
+// mesh for several membranes in one state. Triangles are counter-clockwise seen from outside.
+#include <array>
+#include <vector>
+
+namespace mpcflow {
+struct MembraneMesh {
+  std::vector<std::array<double, 3>> x;       // vertex positions
+  std::vector<std::array<int, 3>> triangles;  // outward (counter-clockwise) vertex triples
+  std::vector<int> vertex_offset{0};          // membrane m owns vertices [vo[m], vo[m+1])
+  std::vector<int> triangle_offset{0};        // and triangles [to[m], to[m+1])
+  int n_vertices() const { return int(x.size()); }
+  int n_membranes() const { return int(vertex_offset.size()) - 1; }
+};
+
+// n >= 4 Fibonacci points on a sphere of the given radius, triangulated by their convex hull
+// (incremental hull, O(n^2): fine up to a few thousand vertices; larger systems copy a mesh).
+MembraneMesh make_sphere_mesh(int n, double radius);
+// Radius of an n-vertex sphere mesh whose 2n - 4 triangles have mean area s0.
+double sphere_radius_for_triangle_area(int n, double s0);
+// Scales z by axis_ratio (< 1: oblate), then all coordinates so the mesh area is unchanged.
+void deform_to_oblate(MembraneMesh& mesh, double axis_ratio);
+// Appends a copy of `one` shifted by `shift` as a new membrane.
+void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<double, 3> shift);
+// Throws std::runtime_error unless every edge lies in exactly two triangles with opposite
+// orientation and V - E + F = 2 per membrane.
+void check_closed_surface(const MembraneMesh& mesh);
+double mesh_area(const MembraneMesh& mesh);
+}  // namespace mpcflow

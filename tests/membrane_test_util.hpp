@@ -1,0 +1,55 @@
+#pragma once
+// Shared set-up of the membrane tests: distorted sphere meshes, host copies, reference meshes.
+#include <cmath>
+#include <vector>
+#include "src/pipeline/membrane_dynamics.hpp"
+#include "src/reference/membrane_reference.hpp"
+#include "src/reference/random_reference.hpp"
+#include "src/state/membrane_mesh.hpp"
+
+namespace mpcflow::test {
+// An n-vertex sphere with bonds ~ bond, every coordinate displaced uniformly in
+// [-amp, amp] * bond (counter-based draws, so the same mesh on every run).
+inline MembraneMesh distorted_sphere(int n, double bond, double amp, uint64_t seed) {
+  const double r0 = std::sqrt(double(2 * n - 4) * std::sqrt(3.0) / 4.0 * bond * bond / (4.0 * M_PI));
+  MembraneMesh m = make_sphere_mesh(n, r0);
+  for (int i = 0; i < n; ++i) {
+    reference::RandomStream rng(seed, 9u, 0u, uint32_t(i));
+    for (int c = 0; c < 3; ++c) m.x[i][c] += amp * bond * (2.0 * rng.uniform() - 1.0);
+  }
+  return m;
+}
+
+inline reference::RefMesh to_ref(const MembraneMesh& m) {
+  return {m.x, m.triangles, m.vertex_offset, m.triangle_offset};
+}
+
+template <class V> std::vector<reference::Vec> to_host(const V& v) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  std::vector<reference::Vec> out(v.extent(0));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {double(h(i, 0)), double(h(i, 1)), double(h(i, 2))};
+  return out;
+}
+
+template <class V> double sum_host(const V& e) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e);
+  double s = 0;
+  for (size_t i = 0; i < h.extent(0); ++i) s += double(h(i));
+  return s;
+}
+
+// max_i |a_i - b_i| / max_i |b_i| over force vectors.
+inline double max_rel_diff(const std::vector<reference::Vec>& a, const std::vector<reference::Vec>& b) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    double d2 = 0, b2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      d2 += (a[i][c] - b[i][c]) * (a[i][c] - b[i][c]);
+      b2 += b[i][c] * b[i][c];
+    }
+    num = std::max(num, std::sqrt(d2));
+    den = std::max(den, std::sqrt(b2));
+  }
+  return num / den;
+}
+}  // namespace mpcflow::test
