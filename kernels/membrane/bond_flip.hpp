@@ -59,10 +59,15 @@ template <class Real> KOKKOS_INLINE_FUNCTION Real tri_area_energy(Vec3<Real> a, 
   return Real(0.5) * k_S * ds * ds;
 }
 
+struct FlipCount {
+  int proposed = 0, accepted = 0;
+};
+
 template <class Real, class Space>
-int bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
-                    const View1<int, Space>& membrane_id, const View1<Real, Space>& volume,
-                    const View1<Real, Space>& volume0, const View1<int64_t, Space>& winner, FlipParams<Real> p) {
+FlipCount bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
+                          const View1<int, Space>& membrane_id, const View1<Real, Space>& volume,
+                          const View1<Real, Space>& volume0, const View1<int64_t, Space>& winner,
+                          FlipParams<Real> p) {
   const int n = int(x.extent(0)), ne = topo.n_edges();
   const auto t = topo;
   Kokkos::parallel_for(
@@ -81,13 +86,15 @@ int bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const Vec3Vie
         }
         winner(v) = best_id;
       });
-  int accepted = 0;
+  // One integer sum carries both counts: proposals in the high 32 bits, acceptances in the low.
+  int64_t packed = 0;
   Kokkos::parallel_reduce(
       MPCFLOW_LABEL("membrane::flip_attempt"), Kokkos::RangePolicy<Space>(space, 0, ne),
-      KOKKOS_LAMBDA(int e, int& acc) {
+      KOKKOS_LAMBDA(int e, int64_t& acc) {
         const int a = t.edges(e, 0), b = t.edges(e, 1), c = t.edges(e, 2), d = t.edges(e, 3);
         const int64_t id = pair_id(a, b, n);
         if (winner(a) != id || winner(b) != id || winner(c) != id || winner(d) != id) return;
+        acc += int64_t(1) << 32;
         if (t.degree(a) <= p.deg_min || t.degree(b) <= p.deg_min || t.degree(c) >= p.deg_max ||
             t.degree(d) >= p.deg_max)
           return;
@@ -128,7 +135,10 @@ int bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const Vec3Vie
         t.triangles(t1, 0) = d; t.triangles(t1, 1) = b; t.triangles(t1, 2) = c;
         ++acc;
       },
-      accepted);
-  return accepted;
+      packed);
+  FlipCount out;
+  out.proposed = int(packed >> 32);
+  out.accepted = int(packed & 0xffffffff);
+  return out;
 }
 }  // namespace mpcflow::membrane

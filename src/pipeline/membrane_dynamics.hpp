@@ -18,10 +18,11 @@ namespace mpcflow {
 // Membrane model and integration parameters (units a = m_solvent = kBT = 1).
 struct MembraneModel {
   double kappa = 20, k_S = 4000, S0 = 0.41, k_V = 1;
-  // Tether and excluded volume: limits as multiples of the mean bond length b (see
-  // docs/physics-membrane.md): l_max / l_min < sqrt(3) keeps vertices from passing through
-  // triangles; the flat middle [l_c1, l_c0] brackets b.
-  double k_b = 80, l_min = 0.68, l_c1 = 0.85, l_c0 = 1.15, l_max = 1.17, bond_length = 1;
+  // Tether and excluded volume: limits as multiples of the initial mean bond length b (see
+  // docs/physics-membrane.md): the flat middle [l_c1, l_c0] brackets b, l_max = 1.4 b admits the
+  // longest bonds of the initial sphere mesh (1.29 b), and a vertex cannot pass through a
+  // triangle without either coming within l_c1 of its corners or stretching its area far from S0.
+  double k_b = 80, l_min = 0.67, l_c1 = 0.85, l_c0 = 1.15, l_max = 1.4, bond_length = 1;
   bool spring_network = false;
   double k_el = 0;
   double mass = 10, gamma = 0, kBT = 1, dt = 0.005;
@@ -56,6 +57,8 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
   }
   const MembraneModel& model() const { return m_; }
   uint32_t substeps_done() const { return substep_; }
+  // Flip proposals and acceptances summed over the sweeps done by step().
+  const membrane::FlipCount& flips() const { return flips_; }
 
   membrane::TetherParams<Real> tether() const {
     const Real b = Real(m_.bond_length);
@@ -121,18 +124,20 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     for (int k = 0; k < m_.substeps; ++k) substep(s);
     ++step_;
     if (m_.flip_every > 0 && step_ % m_.flip_every == 0) {
-      flip_sweep(s);
+      const auto c = flip_sweep(s);
+      flips_.proposed += c.proposed;
+      flips_.accepted += c.accepted;
       compute_forces(s);
     }
   }
 
-  // One parallel sweep of bond flips; returns the number accepted.
-  int flip_sweep(MembraneState<Real, Space>& s) {
+  // One parallel sweep of bond flips.
+  membrane::FlipCount flip_sweep(MembraneState<Real, Space>& s) {
     const Space space;
     membrane::membrane_volume(space, s.topo, s.x, s.triangle_offset, s.volume);
     const membrane::FlipParams<Real> fp{m_.seed, sweep_++, Real(m_.kBT), Real(m_.kappa), Real(m_.k_S), Real(m_.S0),
                                         Real(m_.k_V), tether(), m_.deg_min, m_.deg_max};
-    const int acc = membrane::bond_flip_sweep(space, s.topo, s.x, s.membrane_id, s.volume, s.volume0, winner_, fp);
+    const auto acc = membrane::bond_flip_sweep(space, s.topo, s.x, s.membrane_id, s.volume, s.volume0, winner_, fp);
     if (!membrane::rebuild_topology(space, s.topo, s.n_vertices()))
       throw std::runtime_error("membrane: bond flips broke the surface topology");
     return acc;
@@ -175,5 +180,6 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
   View1<int64_t, Space> winner_;
   membrane::VertexCells<Real, Space> cells_;
   uint32_t substep_ = 0, sweep_ = 0, step_ = 0;
+  membrane::FlipCount flips_;
 };
 }  // namespace mpcflow

@@ -21,7 +21,22 @@ double orient(const std::vector<P>& p, const std::array<int, 3>& f, int q) {
 // face's orientation outward.
 std::vector<std::array<int, 3>> sphere_hull(const std::vector<P>& p) {
   const int n = int(p.size());
-  const int t[4] = {0, n / 3, (2 * n) / 3, n - 1};
+  // seed tetrahedron: point 0, the farthest point from it, the farthest from their line, the
+  // farthest from their plane (smoothed meshes are symmetric, so fixed picks can be coplanar)
+  int t[4] = {0, 0, 0, 0};
+  double best[3] = {0, 0, 0};
+  for (int q = 1; q < n; ++q) {
+    const P d = sub(p[q], p[0]);
+    if (dt(d, d) > best[0]) { best[0] = dt(d, d); t[1] = q; }
+  }
+  for (int q = 1; q < n; ++q) {
+    const P c = crs(sub(p[t[1]], p[0]), sub(p[q], p[0]));
+    if (dt(c, c) > best[1]) { best[1] = dt(c, c); t[2] = q; }
+  }
+  for (int q = 1; q < n; ++q) {
+    const double o = std::fabs(orient(p, {t[0], t[1], t[2]}, q));
+    if (o > best[2]) { best[2] = o; t[3] = q; }
+  }
   std::vector<std::array<int, 3>> faces = {{t[0], t[1], t[2]}, {t[0], t[3], t[1]},
                                            {t[1], t[3], t[2]}, {t[2], t[3], t[0]}};
   if (std::fabs(orient(p, faces[0], t[3])) < 1e-12) throw std::runtime_error("sphere mesh: degenerate seed tetrahedron");
@@ -52,7 +67,7 @@ std::vector<std::array<int, 3>> sphere_hull(const std::vector<P>& p) {
 }
 }  // namespace
 
-MembraneMesh make_sphere_mesh(int n, double radius) {
+MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations) {
   if (n < 4) throw std::invalid_argument("sphere mesh: need at least 4 vertices, got " + std::to_string(n));
   MembraneMesh m;
   const double golden = M_PI * (3.0 - std::sqrt(5.0));
@@ -63,6 +78,23 @@ MembraneMesh make_sphere_mesh(int n, double radius) {
   std::vector<P> unit(m.x.size());
   for (int i = 0; i < n; ++i) unit[i] = {m.x[i][0] / radius, m.x[i][1] / radius, m.x[i][2] / radius};
   m.triangles = sphere_hull(unit);
+  // Fibonacci hulls have bonds from 0.79 to 1.34 times the mean; spherical Laplacian smoothing
+  // (each vertex to the normalised mean of its neighbours), re-triangulated by the hull, narrows
+  // that to what the tether window accepts (docs/physics-membrane.md).
+  // Small meshes are left alone: smoothing drives them to symmetric polyhedra with cocircular
+  // vertices, where the hull is degenerate.
+  for (int it = 0; n >= 100 && it < smoothing_iterations; ++it) {
+    std::vector<P> sum(n, P{0, 0, 0});
+    for (const auto& t : m.triangles)
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) sum[t[k]][c] += unit[t[(k + 1) % 3]][c];  // each neighbour once
+    for (int i = 0; i < n; ++i) {
+      const double l = std::sqrt(dt(sum[i], sum[i]));
+      unit[i] = {sum[i][0] / l, sum[i][1] / l, sum[i][2] / l};
+    }
+    m.triangles = sphere_hull(unit);
+  }
+  for (int i = 0; i < n; ++i) m.x[i] = {radius * unit[i][0], radius * unit[i][1], radius * unit[i][2]};
   m.vertex_offset = {0, n};
   m.triangle_offset = {0, int(m.triangles.size())};
   check_closed_surface(m);
@@ -82,6 +114,20 @@ double mesh_area(const MembraneMesh& mesh) {
     a += 0.5 * std::sqrt(dt(c, c));
   }
   return a;
+}
+
+double mean_bond_length(const MembraneMesh& mesh) {
+  // every bond is the edge (a, b) with a < b of exactly one of its two triangles
+  double sum = 0;
+  long count = 0;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < t[(k + 1) % 3]) {
+        const P d = sub(mesh.x[t[k]], mesh.x[t[(k + 1) % 3]]);
+        sum += std::sqrt(dt(d, d));
+        ++count;
+      }
+  return sum / double(count);
 }
 
 void deform_to_oblate(MembraneMesh& mesh, double axis_ratio) {

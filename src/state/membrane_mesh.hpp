@@ -16,8 +16,9 @@ struct MembraneMesh {
 };
 
 // n >= 4 Fibonacci points on a sphere of the given radius, triangulated by their convex hull
-// (incremental hull, O(n^2): fine up to a few thousand vertices; larger systems copy a mesh).
-MembraneMesh make_sphere_mesh(int n, double radius);
+// (incremental hull, O(n^2): fine up to a few thousand vertices; larger systems copy a mesh),
+// then smoothed on the sphere to even out the bond lengths.
+MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations = 10);
 // Radius of an n-vertex sphere mesh whose 2n - 4 triangles have mean area s0.
 double sphere_radius_for_triangle_area(int n, double s0);
 // Scales z by axis_ratio (< 1: oblate), then all coordinates so the mesh area is unchanged.
@@ -28,4 +29,5 @@ void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<dou
 // orientation and V - E + F = 2 per membrane.
 void check_closed_surface(const MembraneMesh& mesh);
 double mesh_area(const MembraneMesh& mesh);
+double mean_bond_length(const MembraneMesh& mesh);
 }  // namespace mpcflow

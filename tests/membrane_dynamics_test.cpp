@@ -1,0 +1,149 @@
+// Membrane integration: the BAOAB half step against the reference, the stability check against
+// the reference, energy conservation without thermostat, and a too-large time step reported
+// with the term and the vertex.
+#include <gtest/gtest.h>
+#include <algorithm>
+#include "tests/membrane_test_util.hpp"
+
+using namespace mpcflow;
+using reference::Vec;
+
+namespace {
+// The paper's membrane at rest: N = 162 sphere with mean triangle area S0 = 0.41, V0 its own
+// volume, production tether limits relative to its mean bond.
+struct RestSphere {
+  MembraneMesh mesh;
+  MembraneModel model;
+  std::vector<double> v0;
+  explicit RestSphere(int n = 162) {
+    mesh = make_sphere_mesh(n, sphere_radius_for_triangle_area(n, 0.41));
+    model.bond_length = mean_bond_length(mesh);
+    const auto rv = reference::membrane_volume_reference(test::to_ref(mesh));
+    v0 = {rv[0]};
+  }
+};
+
+template <class Real> void thermal_velocities(MembraneState<Real>& s, double kBT, double mass, uint64_t seed) {
+  const int n = s.n_vertices();
+  std::vector<Vec> v(n);
+  Vec mean{0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    reference::RandomStream rng(seed, 2u, 0u, uint32_t(i));
+    for (int c = 0; c < 3; ++c) { v[i][c] = std::sqrt(kBT / mass) * rng.normal(); mean[c] += v[i][c] / n; }
+  }
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) s.v(i, c) = Real(v[i][c] - mean[c]);
+}
+
+template <class Real> double kinetic(const MembraneState<Real>& s, double mass) {
+  double k = 0;
+  for (int i = 0; i < s.n_vertices(); ++i)
+    for (int c = 0; c < 3; ++c) k += 0.5 * mass * double(s.v(i, c)) * double(s.v(i, c));
+  return k;
+}
+}  // namespace
+
+template <class Real> class MembraneIntegrator : public ::testing::Test {};
+using Reals = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(MembraneIntegrator, Reals);
+
+// Same arithmetic in the same order as the reference: double agrees to 1e-13 relative (the
+// normals are drawn in double in both); float to 1e-5 (float rounding of x, v, f ~ 6e-8 each).
+TYPED_TEST(MembraneIntegrator, KickDriftMatchesReference) {
+  using Real = TypeParam;
+  const double tol = std::is_same<Real, double>::value ? 1e-13 : 1e-5;
+  const int n = 300;
+  Vec3View<Real> x("x", n), v("v", n), f("f", n);
+  std::vector<Vec> hx(n), hv(n), hf(n);
+  for (int i = 0; i < n; ++i) {
+    reference::RandomStream rng(5, 1u, 0u, uint32_t(i));
+    for (int c = 0; c < 3; ++c) {
+      x(i, c) = Real(10 * rng.uniform()); v(i, c) = Real(rng.normal()); f(i, c) = Real(50 * rng.normal());
+      hx[i][c] = double(x(i, c)); hv[i][c] = double(v(i, c)); hf[i][c] = double(f(i, c));
+    }
+  }
+  const membrane::LangevinParams<Real> p{Real(0.01), Real(10), Real(0.5), Real(1), 99u, 17u};
+  membrane::kick_drift<true>(ExecSpace(), x, v, f, p);
+  Kokkos::fence();
+  reference::kick_drift_reference(hx, hv, hf, double(p.dt), 10.0, double(p.gamma), 1.0, 99u, 17u);
+  EXPECT_LT(test::max_rel_diff(test::to_host(x), hx), tol);
+  EXPECT_LT(test::max_rel_diff(test::to_host(v), hv), tol);
+}
+
+TEST(MembraneStability, CheckMatchesReference) {
+  RestSphere rs;
+  auto s = MembraneState<double>::from_mesh(rs.mesh, rs.v0);
+  const double b = rs.model.bond_length, dt = 0.01;
+  auto run = [&](const char* what) {
+    membrane::Instability why;
+    const int got = membrane::stability_check(ExecSpace(), s.topo, s.x, s.v, s.f, dt, 0.1 * b, 0.67 * b, 1.4 * b, why);
+    reference::RefMesh rm = test::to_ref(s.to_mesh());
+    const int want = reference::stability_check_reference(rm, test::to_host(s.v), test::to_host(s.f), dt, 0.1 * b,
+                                                           0.67 * b, 1.4 * b);
+    EXPECT_EQ(got, want) << what;
+    return std::make_pair(got, why);
+  };
+  EXPECT_EQ(run("at rest").first, s.n_vertices());
+  s.v(120, 1) = 20 * b / dt;
+  EXPECT_EQ(run("fast vertex"), std::make_pair(120, membrane::Instability::large_step));
+  s.f(90, 2) = std::nan("");
+  EXPECT_EQ(run("NaN force"), std::make_pair(90, membrane::Instability::not_finite));
+  s.x(40, 0) += 0.5 * b;
+  EXPECT_LE(run("stretched bonds").first, 40);
+}
+
+// Velocity Verlet without thermostat at dt = 0.002 (vertex mass 10, k_S = 4000, kappa = 20):
+// the total energy fluctuates at O(dt^2) (dt omega ~ 0.05 for the stiffest area modes, omega
+// ~ sqrt(k_S S0 / m) ~ 25) and must not drift. Bounds: |E(t) - E(0)| < 2% of the initial kinetic
+// energy K0 (~1.5 N kBT) over 4000 steps (measured 5e-3: the O(dt^2) fluctuation), and the drift,
+// mean E over the last 500 steps minus the first 500, below 0.2% of K0 (a secular error of
+// VV with a wrong force would show at the fluctuation scale or above). Total momentum is
+// conserved to rounding.
+TEST(PhysicsMembraneNVE, EnergyAndMomentumConserved) {
+  RestSphere rs;
+  rs.model.dt = 0.002;
+  auto s = MembraneState<double>::from_mesh(rs.mesh, rs.v0);
+  thermal_velocities(s, 1.0, rs.model.mass, 8);
+  MembraneDynamics<double> dyn(rs.model, s);
+  dyn.compute_forces(s);
+  const double e0 = kinetic(s, 10.0) + dyn.potential_energy(s);
+  const double k0 = kinetic(s, 10.0);
+  double worst = 0, first = 0, last = 0;
+  for (int step = 0; step < 4000; ++step) {
+    dyn.step(s);
+    const double e = kinetic(s, 10.0) + dyn.potential_energy(s);
+    worst = std::max(worst, std::fabs(e - e0));
+    if (step < 500) first += e / 500;
+    if (step >= 3500) last += e / 500;
+  }
+  std::printf("[nve] max |E - E0| / K0 = %.2e, drift (last - first 500 steps) / K0 = %.2e (K0 = %.1f)\n",
+              worst / k0, (last - first) / k0, k0);
+  EXPECT_LT(worst, 0.02 * k0);
+  EXPECT_LT(std::fabs(last - first), 2e-3 * k0);
+  Vec p{0, 0, 0};
+  for (int i = 0; i < s.n_vertices(); ++i)
+    for (int c = 0; c < 3; ++c) p[c] += 10.0 * s.v(i, c);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(p[c]), 1e-9 * std::sqrt(10.0 * s.n_vertices()));
+}
+
+// dt = 0.5 with k_S = 4000 is far past the area term's stability limit (~2 sqrt(m / k_eff)
+// ~ 0.1): the check must stop the run within a few substeps and name a term and a vertex.
+TEST(MembraneStability, TooLargeTimeStepIsReported) {
+  RestSphere rs;
+  rs.model.dt = 0.5;
+  auto s = MembraneState<double>::from_mesh(rs.mesh, rs.v0);
+  thermal_velocities(s, 1.0, rs.model.mass, 9);
+  MembraneDynamics<double> dyn(rs.model, s);
+  dyn.compute_forces(s);
+  std::string message;
+  int steps = 0;
+  try {
+    for (; steps < 100; ++steps) dyn.step(s);
+  } catch (const MembraneInstabilityError& e) {
+    message = e.what();
+  }
+  EXPECT_LT(steps, 20);
+  EXPECT_NE(message.find("vertex "), std::string::npos) << message;
+  EXPECT_NE(message.find("largest force there: "), std::string::npos) << message;
+  std::printf("[stability] %s\n", message.c_str());
+}
