@@ -9,17 +9,18 @@ using namespace mpcflow;
 using reference::Vec;
 
 namespace {
-// The paper's membrane at rest: N = 162 sphere with mean triangle area S0 = 0.41, V0 its own
-// volume, production tether limits relative to its mean bond.
+// The paper's membrane at rest (N = 162), without thermostat and flips, dt set per test.
 struct RestSphere {
   MembraneMesh mesh;
   MembraneModel model;
   std::vector<double> v0;
-  explicit RestSphere(int n = 162) {
-    mesh = make_sphere_mesh(n, sphere_radius_for_triangle_area(n, 0.41));
-    model.bond_length = mean_bond_length(mesh);
-    const auto rv = reference::membrane_volume_reference(test::to_ref(mesh));
-    v0 = {rv[0]};
+  RestSphere() {
+    const auto p = test::paper_sphere(162);
+    mesh = p.mesh;
+    model = p.model;
+    model.gamma = 0;
+    model.flip_every = 0;
+    v0 = {p.v0};
   }
 };
 

@@ -85,3 +85,33 @@ TEST(MembraneFlip, TopologyRulesHold) {
     EXPECT_LE(off(i + 1) - off(i), f.model.deg_max);
   }
 }
+
+// 1e5 flip proposals on the paper's 500-vertex vesicle with MD in between (Langevin, dt = 0.01,
+// one sweep per step): the surface stays closed and oriented with V - E + F = 2, coordination in
+// [3, 9], and area and volume stay within 1% of their targets (996 S0 and the sphere's volume;
+// their thermal fluctuations are ~0.1%).
+TEST(PhysicsMembraneFlip, ManyAttemptsKeepTopologyAndTargets) {
+  const auto p = test::paper_sphere(500);
+  const double v0 = p.v0;
+  auto s = MembraneState<double>::from_mesh(p.mesh, {v0});
+  MembraneDynamics<double> dyn(p.model, s);
+  dyn.compute_forces(s);
+  while (dyn.flips().proposed < 100000) {
+    dyn.step(s);
+    if (dyn.substeps_done() % 500 == 0) {
+      ASSERT_NO_THROW(check_closed_surface(s.to_mesh()));
+    }
+  }
+  const MembraneMesh m = s.to_mesh();
+  EXPECT_NO_THROW(check_closed_surface(m));
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.ring_offset);
+  for (int i = 0; i < m.n_vertices(); ++i) {
+    EXPECT_GE(off(i + 1) - off(i), 3);
+    EXPECT_LE(off(i + 1) - off(i), 9);
+  }
+  const auto rv = reference::membrane_volume_reference(test::to_ref(m));
+  EXPECT_NEAR(mesh_area(m), 996 * 0.41, 0.01 * 996 * 0.41);
+  EXPECT_NEAR(rv[0], v0, 0.01 * v0);
+  std::printf("[flips] %d of %d proposals accepted\n", dyn.flips().accepted, dyn.flips().proposed);
+  EXPECT_GT(dyn.flips().accepted, 100);
+}

@@ -20,6 +20,27 @@ inline MembraneMesh distorted_sphere(int n, double bond, double amp, uint64_t se
   return m;
 }
 
+inline reference::RefMesh to_ref(const MembraneMesh& m);
+
+// The paper's membrane at rest: an n-vertex sphere with mean triangle area S0 = 0.41, V0 its
+// own volume, production parameters with tether limits relative to its mean bond, and the
+// thermostatted scene settings (Langevin gamma = 1, dt = 0.01, one flip sweep per step).
+struct PaperSphere {
+  MembraneMesh mesh;
+  double v0;
+  MembraneModel model;
+};
+inline PaperSphere paper_sphere(int n) {
+  PaperSphere p;
+  p.mesh = make_sphere_mesh(n, sphere_radius_for_triangle_area(n, 0.41));
+  p.v0 = reference::membrane_volume_reference(to_ref(p.mesh))[0];
+  p.model.bond_length = mean_bond_length(p.mesh);
+  p.model.gamma = 1.0;
+  p.model.dt = 0.01;
+  p.model.flip_every = 1;
+  return p;
+}
+
 inline reference::RefMesh to_ref(const MembraneMesh& m) {
   return {m.x, m.triangles, m.vertex_offset, m.triangle_offset};
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include "kernels/membrane/area_volume_force.hpp"
 #include "kernels/membrane/bending_force.hpp"
 #include "kernels/membrane/bond_flip.hpp"
@@ -27,6 +28,9 @@ struct MembraneModel {
   double k_el = 0;
   double mass = 10, gamma = 0, kBT = 1, dt = 0.005;
   int substeps = 1, flip_every = 0, deg_min = 3, deg_max = 9;
+  // Target volumes move linearly from the initial volumes to volume0 over this many steps (a
+  // deflation from a sphere to V* = 0.59 at once would put ~1e4 kBT into the k_V term).
+  int volume_ramp_steps = 0;
   double max_step = 0.1;  // largest displacement per substep, in units of b
   uint64_t seed = 1;
   // The paper's mean bond length for S0: an equilateral triangle of area S0.
@@ -121,6 +125,7 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
 
   // One MPC-step's worth of membrane motion: substeps, then a flip sweep every flip_every steps.
   void step(MembraneState<Real, Space>& s) {
+    if (m_.volume_ramp_steps > 0 && int(step_) <= m_.volume_ramp_steps) ramp_volume(s);
     for (int k = 0; k < m_.substeps; ++k) substep(s);
     ++step_;
     if (m_.flip_every > 0 && step_ % m_.flip_every == 0) {
@@ -129,6 +134,27 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
       flips_.accepted += c.accepted;
       compute_forces(s);
     }
+  }
+
+  // Bending energy of each membrane (host sums in index order).
+  std::vector<double> bending_energy(const MembraneState<Real, Space>& s) {
+    View1<Real, Space> e("membrane::bending_e", s.n_vertices());
+    membrane::bending_curvature(Space(), s.topo, s.x, A_, B_, e, Real(m_.kappa));
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e);
+    auto vo = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.vertex_offset);
+    std::vector<double> out(s.n_membranes(), 0.0);
+    for (int m = 0; m < s.n_membranes(); ++m)
+      for (int i = vo(m); i < vo(m + 1); ++i) out[m] += double(h(i));
+    return out;
+  }
+  // L_i / sigma_i per vertex (Gompper–Kroll curvature vectors, for the mean curvature).
+  std::vector<std::array<double, 3>> curvature_vectors(const MembraneState<Real, Space>& s) {
+    View1<Real, Space> e("membrane::bending_e", s.n_vertices());
+    membrane::bending_curvature(Space(), s.topo, s.x, A_, B_, e, Real(1));
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), A_);
+    std::vector<std::array<double, 3>> out(s.n_vertices());
+    for (int i = 0; i < s.n_vertices(); ++i) out[i] = {double(h(i, 0)), double(h(i, 1)), double(h(i, 2))};
+    return out;
   }
 
   // One parallel sweep of bond flips.
@@ -144,6 +170,19 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
   }
 
  private:
+  void ramp_volume(MembraneState<Real, Space>& s) {
+    if (step_ == 0) {
+      membrane::membrane_volume(Space(), s.topo, s.x, s.triangle_offset, s.volume);
+      auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.volume);
+      auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.volume0);
+      for (int m = 0; m < s.n_membranes(); ++m) { v_start_.push_back(double(v(m))); v_target_.push_back(double(t(m))); }
+    }
+    const double f = double(step_ + 1) / m_.volume_ramp_steps;
+    auto h = Kokkos::create_mirror_view(s.volume0);
+    for (int m = 0; m < s.n_membranes(); ++m) h(m) = Real(v_start_[m] + (v_target_[m] - v_start_[m]) * (f < 1 ? f : 1));
+    Kokkos::deep_copy(s.volume0, h);
+  }
+
   void check(MembraneState<Real, Space>& s, Real dt) {
     membrane::Instability why;
     const auto tp = tether();
@@ -181,5 +220,6 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
   membrane::VertexCells<Real, Space> cells_;
   uint32_t substep_ = 0, sweep_ = 0, step_ = 0;
   membrane::FlipCount flips_;
+  std::vector<double> v_start_, v_target_;
 };
 }  // namespace mpcflow

@@ -1,5 +1,6 @@
 #include "src/state/membrane_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -78,21 +79,36 @@ MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations) {
   std::vector<P> unit(m.x.size());
   for (int i = 0; i < n; ++i) unit[i] = {m.x[i][0] / radius, m.x[i][1] / radius, m.x[i][2] / radius};
   m.triangles = sphere_hull(unit);
-  // Fibonacci hulls have bonds from 0.79 to 1.34 times the mean; spherical Laplacian smoothing
-  // (each vertex to the normalised mean of its neighbours), re-triangulated by the hull, narrows
-  // that to what the tether window accepts (docs/physics-membrane.md).
-  // Small meshes are left alone: smoothing drives them to symmetric polyhedra with cocircular
-  // vertices, where the hull is degenerate.
-  for (int it = 0; n >= 100 && it < smoothing_iterations; ++it) {
-    std::vector<P> sum(n, P{0, 0, 0});
+  // Fibonacci hulls have triangle areas from 0.82 to 1.30 times the mean (near the poles), which
+  // the stiff local area term (k_S = 4000) turns into forces of ~250 kBT/a at rest. Steepest
+  // descent of sum_t (S_t - S_mean)^2 on the sphere (tangential steps of at most 2% of a bond,
+  // re-triangulated by the hull every 10 iterations) evens the areas out.
+  const double bond = std::sqrt(16.0 * M_PI / (std::sqrt(3.0) * (2 * n - 4)));
+  for (int it = 0; n >= 12 && it < smoothing_iterations; ++it) {
+    double mean = 0;
     for (const auto& t : m.triangles)
-      for (int k = 0; k < 3; ++k)
-        for (int c = 0; c < 3; ++c) sum[t[k]][c] += unit[t[(k + 1) % 3]][c];  // each neighbour once
-    for (int i = 0; i < n; ++i) {
-      const double l = std::sqrt(dt(sum[i], sum[i]));
-      unit[i] = {sum[i][0] / l, sum[i][1] / l, sum[i][2] / l};
+      mean += 0.5 * std::sqrt(dt(crs(sub(unit[t[1]], unit[t[0]]), sub(unit[t[2]], unit[t[0]])),
+                                 crs(sub(unit[t[1]], unit[t[0]]), sub(unit[t[2]], unit[t[0]]))));
+    mean /= double(m.triangles.size());
+    std::vector<P> grad(n, P{0, 0, 0});
+    for (const auto& t : m.triangles) {
+      const P nrm = crs(sub(unit[t[1]], unit[t[0]]), sub(unit[t[2]], unit[t[0]]));
+      const double two_s = std::sqrt(dt(nrm, nrm)), ds = 0.5 * two_s - mean;
+      for (int k = 0; k < 3; ++k) {  // dS/dx_k = (1/2) n_hat x (x_{k+2} - x_{k+1})
+        const P g = crs(nrm, sub(unit[t[(k + 2) % 3]], unit[t[(k + 1) % 3]]));
+        for (int c = 0; c < 3; ++c) grad[t[k]][c] += ds * g[c] / two_s;
+      }
     }
-    m.triangles = sphere_hull(unit);
+    double gmax = 0;
+    for (const auto& g : grad) gmax = std::max(gmax, std::sqrt(dt(g, g)));
+    if (gmax == 0) break;
+    for (int i = 0; i < n; ++i) {
+      P& u = unit[i];
+      for (int c = 0; c < 3; ++c) u[c] -= 0.02 * bond * grad[i][c] / gmax;
+      const double l = std::sqrt(dt(u, u));
+      for (double& c : u) c /= l;
+    }
+    if (it % 10 == 9 || it + 1 == smoothing_iterations) m.triangles = sphere_hull(unit);
   }
   for (int i = 0; i < n; ++i) m.x[i] = {radius * unit[i][0], radius * unit[i][1], radius * unit[i][2]};
   m.vertex_offset = {0, n};

@@ -17,8 +17,8 @@ struct MembraneMesh {
 
 // n >= 4 Fibonacci points on a sphere of the given radius, triangulated by their convex hull
 // (incremental hull, O(n^2): fine up to a few thousand vertices; larger systems copy a mesh),
-// then smoothed on the sphere to even out the bond lengths.
-MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations = 10);
+// then relaxed on the sphere towards equal triangle areas.
+MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations = 100);
 // Radius of an n-vertex sphere mesh whose 2n - 4 triangles have mean area s0.
 double sphere_radius_for_triangle_area(int n, double s0);
 // Scales z by axis_ratio (< 1: oblate), then all coordinates so the mesh area is unchanged.

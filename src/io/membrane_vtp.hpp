@@ -1,0 +1,11 @@
+#pragma once
+// Membrane snapshot as VTK XML PolyData (.vtp, ASCII), readable by ParaView: points, triangles,
+// per-vertex "mean_curvature" and "membrane_id", per-triangle "area". Written to PATH.tmp and
+// renamed, so an interrupted run never leaves a half-written snapshot.
+#include <string>
+#include <vector>
+#include "src/state/membrane_mesh.hpp"
+
+namespace mpcflow {
+void write_membrane_vtp(const std::string& path, const MembraneMesh& mesh, const std::vector<double>& mean_curvature);
+}  // namespace mpcflow
