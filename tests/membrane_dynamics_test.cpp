@@ -24,7 +24,7 @@ struct RestSphere {
   }
 };
 
-template <class Real> void thermal_velocities(MembraneState<Real>& s, double kBT, double mass, uint64_t seed) {
+template <class Real, class Space> void thermal_velocities(MembraneState<Real, Space>& s, double kBT, double mass, uint64_t seed) {
   const int n = s.n_vertices();
   std::vector<Vec> v(n);
   Vec mean{0, 0, 0};
@@ -36,7 +36,7 @@ template <class Real> void thermal_velocities(MembraneState<Real>& s, double kBT
     for (int c = 0; c < 3; ++c) s.v(i, c) = Real(v[i][c] - mean[c]);
 }
 
-template <class Real> double kinetic(const MembraneState<Real>& s, double mass) {
+template <class Real, class Space> double kinetic(const MembraneState<Real, Space>& s, double mass) {
   double k = 0;
   for (int i = 0; i < s.n_vertices(); ++i)
     for (int c = 0; c < 3; ++c) k += 0.5 * mass * double(s.v(i, c)) * double(s.v(i, c));
@@ -103,9 +103,9 @@ TEST(MembraneStability, CheckMatchesReference) {
 TEST(PhysicsMembraneNVE, EnergyAndMomentumConserved) {
   RestSphere rs;
   rs.model.dt = 0.002;
-  auto s = MembraneState<double>::from_mesh(rs.mesh, rs.v0);
+  auto s = MembraneState<double, test::PhysicsSpace>::from_mesh(rs.mesh, rs.v0);
   thermal_velocities(s, 1.0, rs.model.mass, 8);
-  MembraneDynamics<double> dyn(rs.model, s);
+  MembraneDynamics<double, test::PhysicsSpace> dyn(rs.model, s);
   dyn.compute_forces(s);
   const double e0 = kinetic(s, 10.0) + dyn.potential_energy(s);
   const double k0 = kinetic(s, 10.0);

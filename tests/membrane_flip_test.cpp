@@ -93,8 +93,8 @@ TEST(MembraneFlip, TopologyRulesHold) {
 TEST(PhysicsMembraneFlip, ManyAttemptsKeepTopologyAndTargets) {
   const auto p = test::paper_sphere(500);
   const double v0 = p.v0;
-  auto s = MembraneState<double>::from_mesh(p.mesh, {v0});
-  MembraneDynamics<double> dyn(p.model, s);
+  auto s = MembraneState<double, test::PhysicsSpace>::from_mesh(p.mesh, {v0});
+  MembraneDynamics<double, test::PhysicsSpace> dyn(p.model, s);
   dyn.compute_forces(s);
   while (dyn.flips().proposed < 100000) {
     dyn.step(s);

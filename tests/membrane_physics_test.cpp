@@ -15,10 +15,10 @@ TEST(PhysicsMembraneBending, SphereApproachesEightPiKappa) {
   std::vector<std::pair<int, double>> err;
   for (int n : {200, 500, 1000, 2000}) {
     const MembraneMesh mesh = make_sphere_mesh(n, 5.0);
-    auto s = MembraneState<double>::from_mesh(mesh, {1.0});
+    auto s = MembraneState<double, test::PhysicsSpace>::from_mesh(mesh, {1.0});
     MembraneModel model;
     model.kappa = kappa;
-    MembraneDynamics<double> dyn(model, s);
+    MembraneDynamics<double, test::PhysicsSpace> dyn(model, s);
     const double e = dyn.bending_energy(s)[0];
     err.push_back({n, e / (8 * M_PI * kappa) - 1});
     std::printf("[bending sphere] N = %4d  E / (8 pi kappa) - 1 = %+.4e\n", n, err.back().second);
@@ -57,8 +57,8 @@ struct Vesicle {
 // those samples within 1% of 407 and 450 (thermal fluctuations of V ~ sqrt(kBT / k_V) = 1 a^3).
 TEST(PhysicsMembraneRelax, VesicleReachesDiscocyte) {
   Vesicle v;
-  auto s = MembraneState<double>::from_mesh(v.mesh, {450.0});
-  MembraneDynamics<double> dyn(v.model, s);
+  auto s = MembraneState<double, test::PhysicsSpace>::from_mesh(v.mesh, {450.0});
+  MembraneDynamics<double, test::PhysicsSpace> dyn(v.model, s);
   dyn.compute_forces(s);
   double area = 0, volume = 0, ratio = 0, eb = 0;
   int samples = 0;
@@ -98,15 +98,15 @@ TEST(PhysicsMembraneStiff, StiffRbcStableAtSceneTimeStep) {
   model.kappa = 40;
   model.spring_network = true;
   model.k_el = 16;
-  auto s = MembraneState<double>::from_mesh(p.mesh, {v0});
+  auto s = MembraneState<double, test::PhysicsSpace>::from_mesh(p.mesh, {v0});
   s.freeze_spring_network();
-  MembraneDynamics<double> dyn(model, s);
+  MembraneDynamics<double, test::PhysicsSpace> dyn(model, s);
   dyn.compute_forces(s);
   EXPECT_NO_THROW(for (int step = 0; step < 10000; ++step) dyn.step(s));
   const MembraneShape sh = analyse_membrane(s.to_mesh(), 0);
   EXPECT_NEAR(sh.area, 996 * 0.41, 0.01 * 996 * 0.41);
-  Vec3View<double> f("f", s.n_vertices());
-  View1<double> e("e", s.n_vertices());
+  Vec3View<double, test::PhysicsSpace> f("f", s.n_vertices());
+  View1<double, test::PhysicsSpace> e("e", s.n_vertices());
   dyn.add_term(MembraneTerm::springs, s, f, e);
   const double sigma = test::sum_host(e) / sh.area, radius = std::sqrt(sh.area / (4 * M_PI));
   const double predicted = 2 * sigma / (radius * model.k_V);

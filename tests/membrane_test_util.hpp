@@ -8,6 +8,10 @@
 #include "src/state/membrane_mesh.hpp"
 
 namespace mpcflow::test {
+// Long physics runs of one 500-vertex membrane use the Serial backend: at this size a kernel is
+// a few microseconds of work and OpenMP fork/join dominates (bench/RESULTS-membrane.md);
+// Serial and OpenMP give identical results (MembraneFlip.SerialEqualsOpenMP, kernel tests).
+using PhysicsSpace = Kokkos::Serial;
 // An n-vertex sphere with bonds ~ bond, every coordinate displaced uniformly in
 // [-amp, amp] * bond (counter-based draws, so the same mesh on every run).
 inline MembraneMesh distorted_sphere(int n, double bond, double amp, uint64_t seed) {

@@ -18,6 +18,7 @@ template <class Space> struct MeshTopology {
   Kokkos::View<int* [4], Kokkos::LayoutRight, mem> edges;
   Kokkos::View<int* [2], Kokkos::LayoutRight, mem> edge_tri;
   View1<int, Space> edge_offset;  // N+1
+  View1<int, Space> corner_count, corner;  // rebuild scratch: N+1, 3T
 
   KOKKOS_INLINE_FUNCTION int degree(int i) const { return ring_offset(i + 1) - ring_offset(i); }
   // Neighbour k (taken modulo the degree) of vertex i.

@@ -24,13 +24,16 @@ bool rebuild_topology(const Space& space, MeshTopology<Space>& topo, int n_verti
     topo.ring_tri = View1<int, Space>("membrane::ring_tri", 3 * nt);
     topo.edges = Kokkos::View<int* [4], Kokkos::LayoutRight, mem>("membrane::edges", 3 * nt / 2);
     topo.edge_tri = Kokkos::View<int* [2], Kokkos::LayoutRight, mem>("membrane::edge_tri", 3 * nt / 2);
+    topo.corner_count = View1<int, Space>("membrane::corner_count", n_vertices + 1);
+    topo.corner = View1<int, Space>("membrane::corner", 3 * nt);
   }
   const auto tri = topo.triangles;
   const auto ring_offset = topo.ring_offset, ring = topo.ring, ring_tri = topo.ring_tri;
   const auto edge_offset = topo.edge_offset;
   const auto edges = topo.edges;
   const auto edge_tri = topo.edge_tri;
-  View1<int, Space> count("membrane::corner_count", n_vertices + 1), corner("membrane::corner", 3 * nt);
+  const auto count = topo.corner_count, corner = topo.corner;
+  Kokkos::deep_copy(space, count, 0);
 
   Kokkos::parallel_for(MPCFLOW_LABEL("membrane::topology_count"), Kokkos::RangePolicy<Space>(space, 0, nt),
                        KOKKOS_LAMBDA(int t) {

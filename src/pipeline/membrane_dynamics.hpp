@@ -95,8 +95,8 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
 
   // Total force into s.f, per-vertex energy into s.energy, membrane volumes into s.volume.
   void compute_forces(MembraneState<Real, Space>& s) {
-    Kokkos::deep_copy(s.f, Real(0));
-    Kokkos::deep_copy(s.energy, Real(0));
+    Kokkos::deep_copy(Space(), s.f, Real(0));
+    Kokkos::deep_copy(Space(), s.energy, Real(0));
     membrane::membrane_volume(Space(), s.topo, s.x, s.triangle_offset, s.volume);
     for (int t = 0; t < n_terms(); ++t) add_term(MembraneTerm(t), s, s.f, s.energy);
   }
@@ -180,7 +180,7 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     const double f = double(step_ + 1) / m_.volume_ramp_steps;
     auto h = Kokkos::create_mirror_view(s.volume0);
     for (int m = 0; m < s.n_membranes(); ++m) h(m) = Real(v_start_[m] + (v_target_[m] - v_start_[m]) * (f < 1 ? f : 1));
-    Kokkos::deep_copy(s.volume0, h);
+    Kokkos::deep_copy(Space(), s.volume0, h);
   }
 
   void check(MembraneState<Real, Space>& s, Real dt) {
@@ -202,7 +202,7 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     double worst = -1;
     MembraneTerm worst_term = MembraneTerm::tether;
     for (int t = 0; t < n_terms(); ++t) {
-      Kokkos::deep_copy(f, Real(0));
+      Kokkos::deep_copy(Space(), f, Real(0));
       add_term(MembraneTerm(t), s, f, e);
       auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(f, i, Kokkos::ALL()));
       const double fi = std::sqrt(double(h(0)) * h(0) + double(h(1)) * h(1) + double(h(2)) * h(2));
