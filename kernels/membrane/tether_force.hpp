@@ -54,7 +54,7 @@ void tether_force(const Space& space, const MeshTopology<Space>& topo, const Ver
           ei += Real(0.5) * u;
         };
         for (int s = ring_offset(i); s < ring_offset(i + 1); ++s) add(ring(s), true);
-        for_each_nearby(c, xi, i, [&](int j) { add(j, false); });
+        for_each_nearby(c, x, xi, i, [&](int j) { add(j, false); });
         f(i, 0) += fi.x; f(i, 1) += fi.y; f(i, 2) += fi.z;
         e(i) += ei;
       });

@@ -63,23 +63,24 @@ void build_vertex_cells(const Space& space, VertexCells<Real, Space>& cells, con
                        });
 }
 
-// Calls f(j) for every vertex j != i in the 27 cells around x_i; each bucket once even when
-// several of those cells hash to the same bucket.
-template <class Real, class Space, class F>
-KOKKOS_INLINE_FUNCTION void for_each_nearby(const VertexCells<Real, Space>& c, Vec3<Real> xi, int i, F&& f) {
+// Calls f(j) for every vertex j != i in the 27 cells around x_i, each once: a bucket may hold
+// vertices of other cells (hash collisions) and may be reached from two of the 27 cells, so a
+// member is taken only when its own cell is the cell being visited.
+template <class Real, class Space, class XV, class F>
+KOKKOS_INLINE_FUNCTION void for_each_nearby(const VertexCells<Real, Space>& c, const XV& x, Vec3<Real> xi, int i,
+                                            F&& f) {
   const int cx = c.cell_coord(xi.x), cy = c.cell_coord(xi.y), cz = c.cell_coord(xi.z);
-  int seen[27];
-  int n_seen = 0;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         const int b = c.bucket(cx + dx, cy + dy, cz + dz);
-        bool dup = false;
-        for (int s = 0; s < n_seen; ++s) dup = dup || seen[s] == b;
-        if (dup) continue;
-        seen[n_seen++] = b;
-        for (int s = c.offset(b); s < c.offset(b + 1); ++s)
-          if (c.member(s) != i) f(c.member(s));
+        for (int s = c.offset(b); s < c.offset(b + 1); ++s) {
+          const int j = c.member(s);
+          if (j == i || c.cell_coord(x(j, 0)) != cx + dx || c.cell_coord(x(j, 1)) != cy + dy ||
+              c.cell_coord(x(j, 2)) != cz + dz)
+            continue;
+          f(j);
+        }
       }
 }
 }  // namespace mpcflow::membrane
