@@ -1,0 +1,70 @@
+#pragma once
+// Streaming step of SRD with a constant body force g along z (PHYSICS.md §1):
+//   r <- r + v h + g h^2/2 e_z,  v <- v + g h e_z,
+// integrated exactly. With a wall, a particle whose path leaves the fluid domain is moved to
+// the crossing point, its velocity at contact reversed (no-slip bounce-back, Lamura et al.
+// 2001) and streamed for the rest of the step; repeated while it hits again.
+// Thread mapping: one thread per particle. Traffic: reads r, v (6 Real), writes r, v.
+// Returns the number of particles found outside the wall afterwards (must be 0).
+#include "kernels/common/types.hpp"
+#include "kernels/walls/no_wall.hpp"
+
+namespace mpcflow::solvent {
+template <class Real> struct StreamParams {
+  Real h;        // time step
+  Real g;        // body force per mass along z
+  Real Lx, Ly, Lz;  // periodic box
+};
+
+// Free flight of length t under gravity along z.
+template <class Real>
+KOKKOS_INLINE_FUNCTION void fly(Vec3<Real>& r, Vec3<Real>& v, Real t, Real g) {
+  r.x += v.x * t;
+  r.y += v.y * t;
+  r.z += (v.z + Real(0.5) * g * t) * t;
+  v.z += g * t;
+}
+
+template <class Real, class Wall>
+KOKKOS_INLINE_FUNCTION void stream_one(Vec3<Real>& r, Vec3<Real>& v, const Wall& wall, Real h, Real g) {
+  if constexpr (!walls::has_wall<Wall>::value) {
+    fly(r, v, h, g);
+  } else {
+    Vec3<Real> r1 = r, v1 = v;
+    fly(r1, v1, h, g);
+    if (wall.inside(r1)) { r = r1; v = v1; return; }
+    Real left = h;
+    for (int bounce = 0; bounce < 8; ++bounce) {
+      const Real t = wall.crossing_time(r, v, left);
+      if (t >= left) break;
+      fly(r, v, t, g);
+      v = -v;
+      left -= t;
+    }
+    fly(r, v, left, g);
+  }
+}
+
+template <class Real, class Wall, class Exec>
+int stream(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v,
+           const Wall& wall, const StreamParams<Real>& p) {
+  const int n = int(x.extent(0));
+  const Real band = sizeof(Real) == 4 ? Real(1e-5) : Real(1e-12);
+  const StreamParams<Real> q = p;
+  int escaped = 0;
+  Kokkos::parallel_reduce(
+      MPCFLOW_LABEL("solvent::stream"), Kokkos::RangePolicy<Exec>(exec, 0, n),
+      KOKKOS_LAMBDA(const int i, int& bad) {
+        Vec3<Real> r = load3(x, i), u = load3(v, i);
+        stream_one(r, u, wall, q.h, q.g);
+        if (wall.escaped(r, band)) ++bad;
+        r.x = math::wrap(r.x, q.Lx);
+        r.y = math::wrap(r.y, q.Ly);
+        r.z = math::wrap(r.z, q.Lz);
+        store3(x, i, r);
+        store3(v, i, u);
+      },
+      escaped);
+  return escaped;
+}
+}  // namespace mpcflow::solvent

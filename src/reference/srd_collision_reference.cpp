@@ -1,0 +1,119 @@
+// Reference SRD collision, cell by cell: real-particle mean u; with a wall, cut cells holding
+// fewer than `fill` particles get fill - n resting virtual particles whose total momentum is
+// Gaussian with variance (fill - n) kT per component; v_cm over real + virtual; rotation by
+// the matrix R(n, alpha) = cos a I + (1 - cos a) n n^T + sin a [n]_x about a random axis; with
+// the thermostat, the relative kinetic energy about the real mean is rescaled to a Gamma(3(n-1)/2,
+// kT) draw (Marsaglia–Tsang with the same random stream as the kernel).
+#include <cmath>
+#include "src/reference/random_reference.hpp"
+#include "src/reference/solvent_reference.hpp"
+
+namespace mpcflow::reference {
+namespace {
+using Mat3 = std::array<std::array<double, 3>, 3>;
+
+Mat3 rotation_matrix(const std::array<double, 3>& n, double alpha) {
+  const double c = std::cos(alpha), s = std::sin(alpha);
+  Mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m[i][j] = (i == j ? c : 0.0) + (1 - c) * n[i] * n[j];
+  m[0][1] -= s * n[2]; m[0][2] += s * n[1];
+  m[1][0] += s * n[2]; m[1][2] -= s * n[0];
+  m[2][0] -= s * n[1]; m[2][1] += s * n[0];
+  return m;
+}
+
+double gamma_draw(double shape, RandomStream& rng) {
+  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
+  while (true) {
+    const double z = rng.normal();
+    const double t = 1.0 + c * z;
+    if (t <= 0) continue;
+    const double v = t * t * t;
+    if (std::log(rng.uniform()) < 0.5 * z * z + d - d * v + d * std::log(v)) return d * v;
+  }
+}
+
+template <class Real>
+bool cell_is_cut(const WallSpec<Real>& w, const std::array<double, 3>& lo, double a) {
+  if (w.kind == WallKind::slit)
+    return (lo[1] < w.y_lo && lo[1] + a > w.y_lo) || (lo[1] < w.y_hi && lo[1] + a > w.y_hi);
+  if (w.kind != WallKind::cylinder) return false;
+  // nearest and farthest points of the cell's xy square from the axis
+  double near2 = 0, far2 = 0;
+  const double centre[2] = {w.cx, w.cy};
+  for (int d = 0; d < 2; ++d) {
+    const double lo_d = lo[d] - centre[d], hi_d = lo_d + a;
+    const double nearest = lo_d > 0 ? lo_d : (hi_d < 0 ? hi_d : 0.0);
+    const double farthest = std::max(std::fabs(lo_d), std::fabs(hi_d));
+    near2 += nearest * nearest;
+    far2 += farthest * farthest;
+  }
+  const double R2 = double(w.radius) * w.radius;
+  return near2 < R2 && far2 > R2;
+}
+}  // namespace
+
+template <class Real>
+void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                             std::array<Real, 3> shift, const BoxSpec<Real>& box,
+                             const WallSpec<Real>& wall, const CollisionSpec& spec) {
+  for (size_t c = 0; c < members.size(); ++c) {
+    const auto& list = members[c];
+    const int n = int(list.size());
+    if (n == 0) continue;
+    std::array<double, 3> u{0, 0, 0};
+    for (int i : list)
+      for (int d = 0; d < 3; ++d) u[d] += p.v[i][d];
+    std::array<double, 3> total = u;
+    for (auto& x : u) x /= n;
+    double mass = n;
+    const int ix = int(c) % box.nx, iy = (int(c) / box.nx) % box.ny, iz = int(c) / (box.nx * box.ny);
+    const std::array<double, 3> lo{ix * double(box.a) + shift[0], iy * double(box.a) + shift[1],
+                                   iz * double(box.a) + shift[2]};
+    if (wall.kind != WallKind::none && n < spec.fill && cell_is_cut(wall, lo, box.a)) {
+      RandomStream vr(spec.seed, 6u /* virtual_particles */, spec.step, uint32_t(c));
+      const double sd = std::sqrt((spec.fill - n) * spec.kT);
+      for (int d = 0; d < 3; ++d) total[d] += sd * vr.normal();
+      mass = spec.fill;
+    } else if (n == 1) {
+      continue;  // a lone particle in the bulk collides with nothing
+    }
+    std::array<double, 3> vcm;
+    for (int d = 0; d < 3; ++d) vcm[d] = total[d] / mass;
+    RandomStream ar(spec.seed, 4u /* rotation_axis */, spec.step, uint32_t(c));
+    const Mat3 R = rotation_matrix(ar.unit_vector(), spec.alpha);
+    double scale = 1.0;
+    if (spec.thermostat && n >= 2) {
+      double e = 0;
+      for (int i : list)
+        for (int d = 0; d < 3; ++d) e += 0.5 * (p.v[i][d] - u[d]) * (p.v[i][d] - u[d]);
+      RandomStream tr(spec.seed, 5u /* thermostat */, spec.step, uint32_t(c));
+      const double target = spec.kT * gamma_draw(1.5 * (n - 1), tr);
+      if (e > 0) scale = std::sqrt(target / e);
+    }
+    // new real mean: vcm + R (u - vcm); new velocity: that + scale R (v - u)
+    std::array<double, 3> mean_after;
+    for (int a = 0; a < 3; ++a) {
+      mean_after[a] = vcm[a];
+      for (int b = 0; b < 3; ++b) mean_after[a] += R[a][b] * (u[b] - vcm[b]);
+    }
+    for (int i : list) {
+      std::array<double, 3> rel;
+      for (int d = 0; d < 3; ++d) rel[d] = p.v[i][d] - u[d];
+      for (int a = 0; a < 3; ++a) {
+        double rot = 0;
+        for (int b = 0; b < 3; ++b) rot += R[a][b] * rel[b];
+        p.v[i][a] = Real(mean_after[a] + scale * rot);
+      }
+    }
+  }
+}
+
+template void srd_collision_reference<float>(Particles<float>&, const std::vector<std::vector<int>>&,
+                                             std::array<float, 3>, const BoxSpec<float>&,
+                                             const WallSpec<float>&, const CollisionSpec&);
+template void srd_collision_reference<double>(Particles<double>&, const std::vector<std::vector<int>>&,
+                                              std::array<double, 3>, const BoxSpec<double>&,
+                                              const WallSpec<double>&, const CollisionSpec&);
+}  // namespace mpcflow::reference

@@ -1,0 +1,139 @@
+// Every solvent kernel against its serial reference (src/reference) on random input, on
+// Serial and OpenMP, in float and double.
+#include <gtest/gtest.h>
+#include "kernels/solvent/cell_list.hpp"
+#include "kernels/solvent/srd_collision.hpp"
+#include "kernels/solvent/stream.hpp"
+#include "tests/solvent_fixtures.hpp"
+
+using namespace mpcflow;
+using namespace mpcflow::testing;
+
+template <class C> class SolventKernels : public ::testing::Test {};
+TYPED_TEST_SUITE(SolventKernels, Backends);
+
+namespace {
+// Streaming is the same arithmetic in the kernel and the reference: agreement to a few ulps
+// (the kernel's quadratic root is written differently: B = b/2).
+template <class Real> Real stream_tol() { return sizeof(Real) == 4 ? Real(2e-5) : Real(1e-12); }
+
+template <class Real, class Exec, class Wall>
+void check_stream(const reference::BoxSpec<Real>& box, const reference::WallSpec<Real>& spec,
+                  const Wall& wall, Real h, Real g) {
+  auto p = random_particles<Real>(20000, box, spec, 7u, 3.0);  // fast particles: many bounces
+  auto x = to_view<Real, Exec>(p.r, "x");
+  auto v = to_view<Real, Exec>(p.v, "v");
+  const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  const int bad = solvent::stream(Exec(), x, v, wall, sp);
+  const int bad_ref = reference::stream_reference(p, spec, box, h, g);
+  EXPECT_EQ(bad, 0);
+  EXPECT_EQ(bad_ref, 0);
+  const auto xr = from_view(x), vr = from_view(v);
+  for (size_t i = 0; i < p.r.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_NEAR(xr[i][d], p.r[i][d], stream_tol<Real>() * 10) << "particle " << i << " dim " << d;
+      ASSERT_NEAR(vr[i][d], p.v[i][d], stream_tol<Real>() * 10) << "particle " << i << " dim " << d;
+    }
+}
+}  // namespace
+
+TYPED_TEST(SolventKernels, StreamCylinderMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_stream<Real, typename TypeParam::Exec>(cylinder_box<Real>(), cylinder_spec<Real>(),
+                                               cylinder_wall<Real>(), Real(0.5), Real(0.3));
+}
+
+TYPED_TEST(SolventKernels, StreamSlitMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_stream<Real, typename TypeParam::Exec>(slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(),
+                                               Real(0.5), Real(0.3));
+}
+
+TYPED_TEST(SolventKernels, StreamPeriodicMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_stream<Real, typename TypeParam::Exec>(slit_box<Real>(), reference::WallSpec<Real>{},
+                                               walls::NoWall<Real>{}, Real(0.5), Real(0.3));
+}
+
+// The cell lists must agree exactly: same cells, same members in the same (index) order, for
+// the chunked path at several chunk counts and the atomic path.
+TYPED_TEST(SolventKernels, CellListMatchesReference) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  auto p = random_particles<Real>(15000, box, reference::WallSpec<Real>{}, 11u);
+  auto x = to_view<Real, Exec>(p.r, "x");
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(42u, 17u, box.a);
+  const auto s_ref = reference::grid_shift_reference<Real>(42u, 17u, box.a);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(s[d], s_ref[d]);
+  std::vector<int> cell_ref;
+  std::vector<std::vector<int>> members_ref;
+  reference::cell_list_reference(p, s_ref, box, cell_ref, members_ref);
+  for (int chunks : {0, 1, 2, 3, 7}) {
+    solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), chunks);
+    solvent::build_cell_list(Exec(), x, s, g, cl);
+    auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.offset);
+    auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.members);
+    for (size_t i = 0; i < p.r.size(); ++i) ASSERT_EQ(cell(i), cell_ref[i]) << "chunks " << chunks;
+    for (int c = 0; c < g.n_cells(); ++c) {
+      ASSERT_EQ(off(c + 1) - off(c), int(members_ref[c].size())) << "cell " << c << " chunks " << chunks;
+      for (int j = off(c); j < off(c + 1); ++j) ASSERT_EQ(mem(j), members_ref[c][j - off(c)]);
+    }
+  }
+}
+
+namespace {
+// The kernel rotates with Rodrigues' formula in Real, the reference with a rotation matrix in
+// double: agreement to round-off of the working precision times the velocity scale (~5).
+template <class Real> double collision_tol() { return sizeof(Real) == 4 ? 5e-5 : 1e-11; }
+
+template <class Real, class Exec, class Wall, bool Thermo>
+void check_collision(const reference::BoxSpec<Real>& box, const reference::WallSpec<Real>& spec,
+                     const Wall& wall, int fill) {
+  auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 5u, 1.0, 0.3);
+  auto x = to_view<Real, Exec>(p.r, "x");
+  auto v = to_view<Real, Exec>(p.v, "v");
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(3u, 9u, box.a);
+  solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
+  solvent::build_cell_list(Exec(), x, s, g, cl);
+  const double alpha = 130.0 * M_PI / 180.0;
+  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), fill, 3u, 9u};
+  solvent::srd_collision<Real, Wall, Thermo>(Exec(), v, cl, s, g, wall, cp);
+  std::vector<int> cell_ref;
+  std::vector<std::vector<int>> members_ref;
+  reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
+  reference::srd_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, 3u, 9u});
+  const auto vr = from_view(v);
+  for (size_t i = 0; i < p.r.size(); ++i)
+    for (int d = 0; d < 3; ++d)
+      ASSERT_NEAR(vr[i][d], p.v[i][d], collision_tol<Real>() * (1 + std::fabs(p.v[i][d])))
+          << "particle " << i << " dim " << d;
+}
+}  // namespace
+
+TYPED_TEST(SolventKernels, CollisionBulkMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::NoWall<Real>, false>(
+      slit_box<Real>(), reference::WallSpec<Real>{}, walls::NoWall<Real>{}, 0);
+}
+
+TYPED_TEST(SolventKernels, CollisionThermostatMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::NoWall<Real>, true>(
+      slit_box<Real>(), reference::WallSpec<Real>{}, walls::NoWall<Real>{}, 0);
+}
+
+TYPED_TEST(SolventKernels, CollisionCylinderVirtualMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::CylinderWall<Real>, true>(
+      cylinder_box<Real>(), cylinder_spec<Real>(), cylinder_wall<Real>(), 10);
+}
+
+TYPED_TEST(SolventKernels, CollisionSlitVirtualMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::SlitWall<Real>, true>(
+      slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(), 10);
+}
