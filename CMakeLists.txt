@@ -16,7 +16,7 @@ find_package(Kokkos REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 REQUIRED)
 
 # Compile options shared by every mpcflow target. fp-contract=off keeps the Serial, OpenMP
 # and reference builds of a formula bitwise identical (no backend-dependent FMA fusion).
@@ -45,9 +45,16 @@ add_library(mpcflow_lib STATIC ${MPCFLOW_LIB_SOURCES})
 target_link_libraries(mpcflow_lib PUBLIC mpcflow_kernels Eigen3::Eigen tomlplusplus::tomlplusplus
                                          nlohmann_json::nlohmann_json)
 
+# The default scene is compiled into the program, so `mpcflow run` works from any directory.
+set(MPCFLOW_DEFAULT_SCENE_FILE ${PROJECT_SOURCE_DIR}/configs/poiseuille_cylinder.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MPCFLOW_DEFAULT_SCENE_FILE})
+file(READ ${MPCFLOW_DEFAULT_SCENE_FILE} MPCFLOW_DEFAULT_SCENE)
+configure_file(src/cli/default_scene.hpp.in ${PROJECT_BINARY_DIR}/generated/default_scene.hpp @ONLY)
+
 file(GLOB MPCFLOW_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(mpcflow ${MPCFLOW_CLI_SOURCES})
-target_link_libraries(mpcflow PRIVATE mpcflow_lib)
+target_link_libraries(mpcflow PRIVATE mpcflow_lib CLI11::CLI11)
+target_include_directories(mpcflow PRIVATE ${PROJECT_BINARY_DIR}/generated)
 set_target_properties(mpcflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(MPCFLOW_BUILD_TESTS)

@@ -1,0 +1,66 @@
+#include "src/io/run_output.hpp"
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <Kokkos_Core.hpp>
+#include "src/io/atomic_file.hpp"
+
+namespace mpcflow::io {
+namespace {
+nlohmann::json est(const analysis::Estimate& e) { return {{"value", e.value}, {"error", e.error}}; }
+}  // namespace
+
+nlohmann::json summary_json(const Scene& s, const RunResult& r) {
+  nlohmann::json j;
+  j["scene"] = s.run.name;
+  j["steps"] = r.steps;
+  j["sampled_steps"] = s.run.steps;
+  j["warmup_steps"] = s.run.warmup;
+  j["precision"] = s.run.precision;
+  j["execution_space"] = Kokkos::DefaultExecutionSpace::name();
+  j["threads"] = Kokkos::DefaultExecutionSpace().concurrency();
+  j["n_particles"] = r.n_particles;
+  j["wall_time_s"] = r.wall_time_s;
+  j["particle_steps_per_s"] = r.particle_steps_per_s;
+  for (const auto& t : r.stage_times) j["stage_time_s"][t.name] = t.seconds;
+  j["temperature"] = est(r.temperature);
+  j["temperature"]["target"] = s.solvent.kT;
+  j["viscosity_theory"] = {{"eta", r.eta_theory}, {"eta_kin", r.eta_kin_theory}, {"eta_col", r.eta_col_theory}};
+  if (s.flow()) {
+    j["viscosity"] = est(r.viscosity);
+    j["viscosity"]["theory"] = r.eta_theory;
+    j["viscosity"]["relative_error"] = r.viscosity.value / r.eta_theory - 1.0;
+    j["mean_velocity"] = est(r.mean_velocity);
+    j["mean_velocity"]["theory"] = r.mean_velocity_theory;
+    j["slip_velocity"] = est(r.slip_velocity);
+    j["centre_velocity"] = est(r.centre_velocity);
+    j["slip_fraction"] = r.centre_velocity.value != 0 ? r.slip_velocity.value / r.centre_velocity.value : 0.0;
+    const double rho = s.solvent.density / std::pow(s.box.cell, 3);
+    const double area = s.wall.type == "cylinder" ? M_PI * s.wall.radius * s.wall.radius : s.wall.width * s.box.lx;
+    j["flow_rate"] = est({rho * area * r.mean_velocity.value, rho * area * r.mean_velocity.error});
+  }
+  return j;
+}
+
+void write_run_directory(const std::string& dir, const Scene& s, const RunResult& r) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream toml;
+  toml << s.table << "\n";
+  write_file_atomic(dir + "/scene.toml", toml.str());
+
+  std::ostringstream ts;
+  ts << "step,time,temperature,px,py,pz,mean_vz\n" << std::setprecision(10);
+  for (const auto& p : r.series)
+    ts << p.step << ',' << p.step * s.solvent.dt << ',' << p.temperature << ',' << p.px << ',' << p.py << ','
+       << p.pz << ',' << p.mean_vz << '\n';
+  write_file_atomic(dir + "/timeseries.csv", ts.str());
+
+  if (!r.profile.empty()) {
+    std::ostringstream pr;
+    pr << (s.wall.type == "cylinder" ? "r" : "y") << ",density,vz,vz_error,vz_theory\n" << std::setprecision(10);
+    for (const auto& p : r.profile) pr << p.q << ',' << p.density << ',' << p.vz << ',' << p.vz_error << ',' << p.vz_theory << '\n';
+    write_file_atomic(dir + "/profile.csv", pr.str());
+  }
+  write_file_atomic(dir + "/summary.json", summary_json(s, r).dump(2) + "\n");
+}
+}  // namespace mpcflow::io

@@ -1,0 +1,46 @@
+#pragma once
+// The step loop's view of a simulation: a list of stages assembled once from the scene, each
+// a kernel (or a few) on the chosen execution space, timed separately.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include "src/scene/scene.hpp"
+
+namespace mpcflow {
+// A run that went unstable: the message says what, where and when.
+struct InstabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct StageTime {
+  std::string name;
+  double seconds = 0;
+};
+
+// Observables of one sampling step.
+struct Sample {
+  double temperature = 0;
+  std::array<double, 3> momentum{0, 0, 0};
+  double kinetic_energy = 0;
+  double mean_vz = 0;
+  std::vector<std::array<double, 2>> profile;  // per bin {count, sum v_z}
+};
+
+class Pipeline {
+ public:
+  virtual ~Pipeline() = default;
+  virtual void advance(uint32_t step) = 0;  // one MPC step
+  virtual Sample sample() = 0;              // observables of the current state
+  virtual int n_particles() const = 0;
+  virtual const std::vector<StageTime>& stage_times() const = 0;
+  virtual std::vector<double> positions_and_velocities() const = 0;  // host copy, for tests
+};
+
+// Builds the pipeline for the scene on the default execution space (OpenMP here, CUDA in a
+// CUDA build), or on Serial.
+std::unique_ptr<Pipeline> make_pipeline(const Scene& scene);
+std::unique_ptr<Pipeline> make_serial_pipeline(const Scene& scene);
+}  // namespace mpcflow

@@ -1,0 +1,104 @@
+#pragma once
+// The solvent pipeline: stream (+ gravity, + wall bounce-back) -> grid shift and counting sort
+// -> SRD collision (+ virtual particles, + thermostat) -> every n steps the reordering.
+// Wall type and thermostat are template parameters: a scene without them pays for neither.
+#include <Kokkos_Timer.hpp>
+#include "kernels/observables/cell_temperature.hpp"
+#include "kernels/observables/flow_profile.hpp"
+#include "kernels/solvent/cell_list.hpp"
+#include "kernels/solvent/srd_collision.hpp"
+#include "kernels/solvent/stream.hpp"
+#include "src/pipeline/pipeline.hpp"
+#include "src/state/solvent_state.hpp"
+
+namespace mpcflow {
+template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline final : public Pipeline {
+ public:
+  SolventPipeline(const Scene& s, const Wall& wall, observables::ProfileGeometry<Real> profile, int n_bins)
+      : wall_(wall),
+        grid_{s.box.nx(), s.box.ny(), s.box.nz(), Real(s.box.cell)},
+        state_(int(s.n_particles()), grid_.n_cells()),
+        stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
+        reorder_every_(s.run.reorder_every),
+        profile_geom_(profile),
+        profile_bins_("mpcflow::profile_bins", n_bins),
+        times_{{"stream"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}} {
+    const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
+    const int fill = (s.wall.type != "none" && s.wall.virtual_particles == "fill") ? int(std::lround(s.solvent.density)) : 0;
+    collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill, s.run.seed, 0u};
+    const Wall w = wall;
+    initialize_solvent(state_, Vec3<Real>{grid_.Lx(), grid_.Ly(), grid_.Lz()}, Real(s.solvent.kT), s.run.seed,
+                       [w](Vec3<Real> r) { return w.inside(r); });
+  }
+
+  void advance(uint32_t step) override {
+    const Exec exec;
+    timed(0, [&] {
+      const int out = solvent::stream(exec, state_.x, state_.v, wall_, stream_);
+      if (out > 0)
+        throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(out) +
+                               " solvent particles ended outside the wall after streaming (bounce-back failed: "
+                               "check solvent.dt and the velocities)");
+    });
+    shift_ = solvent::grid_shift<Real>(collide_.seed, step, grid_.a);
+    timed(1, [&] { solvent::build_cell_list(exec, state_.x, shift_, grid_, state_.cells); });
+    collide_.step = step;
+    timed(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
+    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
+      timed(3, [&] {
+        solvent::reorder_by_cell(exec, state_.cells, state_.x, state_.v, state_.x_spare, state_.v_spare);
+        state_.swap_spares();
+        // the cell list still describes the old order: rebuild it for the observables
+        solvent::build_cell_list(exec, state_.x, shift_, grid_, state_.cells);
+      });
+  }
+
+  Sample sample() override {
+    Sample out;
+    timed(4, [&] {
+      const Exec exec;
+      const auto t = observables::cell_temperature(exec, state_.v, state_.cells);
+      Kokkos::deep_copy(profile_bins_, 0.0);
+      observables::flow_profile(exec, state_.x, state_.v, profile_geom_, profile_bins_);
+      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), profile_bins_);
+      out.temperature = t.temperature();
+      out.momentum = {t.px, t.py, t.pz};
+      out.kinetic_energy = t.ekin;
+      out.mean_vz = t.pz / state_.size();
+      out.profile.resize(h.extent(0));
+      for (size_t k = 0; k < h.extent(0); ++k) out.profile[k] = {h(k, 0), h(k, 1)};
+    });
+    return out;
+  }
+
+  int n_particles() const override { return state_.size(); }
+  const std::vector<StageTime>& stage_times() const override { return times_; }
+  std::vector<double> positions_and_velocities() const override {
+    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.x);
+    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.v);
+    std::vector<double> out;
+    for (int i = 0; i < state_.size(); ++i)
+      for (int d = 0; d < 3; ++d) { out.push_back(hx(i, d)); out.push_back(hv(i, d)); }
+    return out;
+  }
+
+ private:
+  template <class F> void timed(int k, F&& f) {
+    Kokkos::Timer t;
+    f();
+    Kokkos::fence();
+    times_[k].seconds += t.seconds();
+  }
+
+  Wall wall_;
+  Grid<Real> grid_;
+  SolventState<Real, Exec> state_;
+  solvent::StreamParams<Real> stream_;
+  solvent::CollisionParams<Real> collide_{};
+  Vec3<Real> shift_{0, 0, 0};
+  int reorder_every_;
+  observables::ProfileGeometry<Real> profile_geom_;
+  Kokkos::View<double* [2], Kokkos::LayoutRight, typename Exec::memory_space> profile_bins_;
+  std::vector<StageTime> times_;
+};
+}  // namespace mpcflow

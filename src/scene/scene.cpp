@@ -1,0 +1,103 @@
+#include "src/scene/scene.hpp"
+#include <cmath>
+#include <sstream>
+#include "src/scene/toml_reader.hpp"
+
+namespace mpcflow {
+namespace {
+std::string num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+void check_divides(const std::string& key, double length, double cell) {
+  const double n = length / cell;
+  if (std::fabs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
+    throw SceneError("scene key '" + key + "' = " + num(length) + ": must be a positive multiple of box.cell = " +
+                     num(cell));
+}
+}  // namespace
+
+double Scene::fluid_volume() const {
+  if (wall.type == "cylinder") return M_PI * wall.radius * wall.radius * box.lz;
+  if (wall.type == "slit") return wall.width * box.lx * box.lz;
+  return box.lx * box.ly * box.lz;
+}
+
+int64_t Scene::n_particles() const {
+  return int64_t(std::llround(solvent.density * fluid_volume() / std::pow(box.cell, 3)));
+}
+
+Scene parse_scene(const toml::table& table) {
+  TomlReader in(table);
+  Scene s;
+  s.table = table;
+  auto& r = s.run;
+  r.name = in.text("run.name", r.name);
+  r.seed = uint64_t(in.integer("run.seed", 1, 0, int64_t(1) << 62));
+  r.steps = in.integer("run.steps", r.steps, 1, int64_t(1) << 40);
+  r.warmup = in.integer("run.warmup", r.warmup, 0, int64_t(1) << 40);
+  r.sample_every = int(in.integer("run.sample_every", r.sample_every, 1, 1000000));
+  r.reorder_every = int(in.integer("run.reorder_every", r.reorder_every, 0, 1000000));
+  r.blocks = int(in.integer("run.blocks", r.blocks, 2, 1000));
+  r.precision = in.choice("run.precision", r.precision, {"double", "float"});
+
+  auto& b = s.box;
+  b.cell = in.real("box.cell", b.cell, Range::positive());
+  b.lx = in.real("box.lx", b.lx, Range::positive());
+  b.ly = in.real("box.ly", b.ly, Range::positive());
+  b.lz = in.real("box.lz", b.lz, Range::positive());
+  check_divides("box.lx", b.lx, b.cell);
+  check_divides("box.ly", b.ly, b.cell);
+  check_divides("box.lz", b.lz, b.cell);
+  if (int64_t(b.nx()) * b.ny() * b.nz() >= (int64_t(1) << 31))
+    throw SceneError("box: " + std::to_string(int64_t(b.nx()) * b.ny() * b.nz()) + " cells; at most 2^31 - 1 allowed");
+
+  auto& v = s.solvent;
+  v.density = in.real("solvent.density", v.density, Range{0.0, 1000.0, true, false});
+  v.kT = in.real("solvent.kT", v.kT, Range::positive());
+  v.dt = in.real("solvent.dt", v.dt, Range{0.0, 10.0, true, false});
+  v.alpha_deg = in.real("solvent.alpha", v.alpha_deg, Range{0.0, 180.0, true, false});
+  v.thermostat = in.choice("solvent.thermostat", v.thermostat, {"mbs", "none"});
+  v.gravity = in.real("solvent.gravity", v.gravity, Range::closed(-10.0, 10.0));
+
+  auto& w = s.wall;
+  w.type = in.choice("wall.type", w.type, {"none", "cylinder", "slit"});
+  w.radius = in.real("wall.radius", w.radius, Range::positive());
+  w.width = in.real("wall.width", w.width, Range::positive());
+  w.virtual_particles = in.choice("wall.virtual_particles", w.virtual_particles, {"fill", "none"});
+  // The grid shift moves cells by up to one cell size; a cell must never hold fluid from both
+  // sides of the periodic image of the wall, so the box keeps a margin of two cells.
+  if (w.type == "cylinder") {
+    const double need = 2 * w.radius + 2 * b.cell;
+    if (b.lx < need || b.ly < need)
+      throw SceneError("scene key 'wall.radius' = " + num(w.radius) + ": the cylinder needs box.lx and box.ly >= 2 radius + 2 box.cell = " +
+                       num(need) + " (box is " + num(b.lx) + " x " + num(b.ly) + ")");
+  } else if (w.type == "slit") {
+    const double need = w.width + 2 * b.cell;
+    if (b.ly < need)
+      throw SceneError("scene key 'wall.width' = " + num(w.width) + ": the slit needs box.ly >= width + 2 box.cell = " + num(need) +
+                       " (box.ly is " + num(b.ly) + ")");
+  }
+  s.output.profile_bin = in.real("output.profile_bin", s.output.profile_bin, Range{0.0, 100.0, true, false});
+  in.reject_unknown_keys();
+  if (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))
+    throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
+  return s;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text) {
+  toml::table t;
+  try {
+    t = path.empty() ? toml::parse(std::string_view(fallback_text), std::string_view("default scene")) : toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << (path.empty() ? std::string("default scene") : path) << ": " << e.description() << " at line "
+        << e.source().begin.line;
+    throw SceneError(msg.str());
+  }
+  for (const auto& o : overrides) apply_override(t, o);
+  return parse_scene(t);
+}
+}  // namespace mpcflow

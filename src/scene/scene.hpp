@@ -1,0 +1,62 @@
+#pragma once
+// A scene: the validated description of one run. Parsed from TOML (configs/README.md documents
+// every key with unit, default and allowed range); anything invalid is a SceneError before a
+// single file is written.
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <toml++/toml.h>
+
+namespace mpcflow {
+struct RunSection {
+  std::string name = "scene";
+  uint64_t seed = 1;
+  int64_t steps = 10000;     // sampled steps (after warm-up)
+  int64_t warmup = 2000;     // steps before sampling starts
+  int sample_every = 10;
+  int reorder_every = 20;    // physical reordering of the SoA arrays into cell order (0: never)
+  int blocks = 10;           // block averages for error bars
+  std::string precision = "double";
+};
+struct BoxSection {
+  double lx = 18, ly = 18, lz = 80;  // box lengths (multiples of the cell size)
+  double cell = 1.0;                 // collision cell size a
+  int nx() const { return int(lx / cell + 0.5); }
+  int ny() const { return int(ly / cell + 0.5); }
+  int nz() const { return int(lz / cell + 0.5); }
+};
+struct SolventSection {
+  double density = 10;   // mean particles per cell M
+  double kT = 1.0;
+  double dt = 0.025;     // collision time step h
+  double alpha_deg = 90;
+  std::string thermostat = "mbs";  // "mbs" | "none"
+  double gravity = 0.0;  // body force per mass along z
+};
+struct WallSection {
+  std::string type = "none";  // "none" | "cylinder" | "slit"
+  double radius = 8;          // cylinder, axis at the box centre
+  double width = 16;          // slit, plates symmetric about the box centre in y
+  std::string virtual_particles = "fill";  // "fill" | "none"
+};
+struct OutputSection {
+  double profile_bin = 0.5;  // width of the profile bins
+};
+
+struct Scene {
+  RunSection run;
+  BoxSection box;
+  SolventSection solvent;
+  WallSection wall;
+  OutputSection output;
+  toml::table table;  // the scene as run (file + overrides), copied into the run directory
+
+  bool flow() const { return wall.type != "none"; }
+  double fluid_volume() const;
+  int64_t n_particles() const;
+};
+
+// Parses and validates; throws SceneError naming the key, value and what is allowed.
+Scene parse_scene(const toml::table& table);
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text);
+}  // namespace mpcflow
