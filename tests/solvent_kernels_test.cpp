@@ -91,7 +91,7 @@ template <class Real> double collision_tol() { return sizeof(Real) == 4 ? 5e-5 :
 
 template <class Real, class Exec, class Wall, bool Thermo>
 void check_collision(const reference::BoxSpec<Real>& box, const reference::WallSpec<Real>& spec,
-                     const Wall& wall, int fill) {
+                     const Wall& wall, int fill, bool mirror = false) {
   auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 5u, 1.0, 0.3);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
@@ -100,12 +100,12 @@ void check_collision(const reference::BoxSpec<Real>& box, const reference::WallS
   solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
   solvent::build_cell_list(Exec(), x, s, g, cl);
   const double alpha = 130.0 * M_PI / 180.0;
-  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), fill, 3u, 9u};
-  solvent::srd_collision<Real, Wall, Thermo>(Exec(), v, cl, s, g, wall, cp);
+  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), fill, mirror, 3u, 9u};
+  solvent::srd_collision<Real, Wall, Thermo>(Exec(), x, v, cl, s, g, wall, cp);
   std::vector<int> cell_ref;
   std::vector<std::vector<int>> members_ref;
   reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
-  reference::srd_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, 3u, 9u});
+  reference::srd_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, mirror, 3u, 9u});
   const auto vr = from_view(v);
   for (size_t i = 0; i < p.r.size(); ++i)
     for (int d = 0; d < 3; ++d)
@@ -136,4 +136,16 @@ TYPED_TEST(SolventKernels, CollisionSlitVirtualMatchesReference) {
   using Real = typename TypeParam::Real;
   check_collision<Real, typename TypeParam::Exec, walls::SlitWall<Real>, true>(
       slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(), 10);
+}
+
+TYPED_TEST(SolventKernels, CollisionCylinderMirrorMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::CylinderWall<Real>, true>(
+      cylinder_box<Real>(), cylinder_spec<Real>(), cylinder_wall<Real>(), 10, true);
+}
+
+TYPED_TEST(SolventKernels, CollisionSlitMirrorMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::SlitWall<Real>, false>(
+      slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(), 10, true);
 }

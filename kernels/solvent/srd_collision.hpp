@@ -11,6 +11,14 @@
 // M - n virtual particles at rest, of which only the total momentum matters: a Gaussian vector of
 // variance (M - n) m kBT per component. They enter v_cm; only real particles are updated.
 //
+// Mirror variant (mpcflow's default, docs/physics.md §2): resting virtual particles make a cut
+// cell's mean too large by about gamma a (1 - f)^2 / 2 for a shear rate gamma and inside
+// fraction f, a slip of order a/6. The no-slip continuation of the flow beyond the wall is its
+// antisymmetric mirror image, so
+// the M - n virtual particles are the mirror images (velocity -v_i) of the M - n real particles
+// nearest the wall; where there are fewer real ones, the rest are resting, thermal ones. For a
+// planar wall and a linear profile this makes v_cm the cell average of the mirrored flow.
+//
 // Maxwell-Boltzmann scaling thermostat (Huang et al., J. Comput. Phys. 229 (2010) 168): the
 // relative kinetic energy E of the real particles about their mean is rescaled to a value drawn
 // from Gamma(3(n - 1)/2, kBT) (Marsaglia-Tsang sampling), per cell with n >= 2.
@@ -27,6 +35,7 @@ template <class Real> struct CollisionParams {
   Real cos_a, sin_a;  // rotation angle alpha
   Real kT;            // thermostat and virtual-particle temperature
   int n_fill;         // M: virtual particles fill cut cells up to this count (0: none)
+  bool mirror;        // virtual particles mirror the real ones near the wall (see above)
   uint64_t seed;
   uint32_t step;
 };
@@ -52,7 +61,7 @@ template <class Real> KOKKOS_INLINE_FUNCTION double gamma_variate(double k, Item
 }
 
 template <class Real, class Wall, bool Thermostat, class Exec>
-void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& v, const CellList<Exec>& cl,
+void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const CellList<Exec>& cl,
                    Vec3<Real> shift, const Grid<Real>& grid, const Wall& wall,
                    const CollisionParams<Real>& params) {
   auto offset = cl.offset;
@@ -68,11 +77,32 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& v, const CellLi
         for (int j = b; j < e; ++j) sum += load3(v, members(j));
         const Vec3<Real> u = (Real(1) / Real(n)) * sum;
         Vec3<Real> vcm = u;
-        if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(cell_corner(c, shift, g), g.a)) {
+        const Vec3<Real> lo = cell_corner(c, shift, g);
+        if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(lo, g.a)) {
           const int nv = p.n_fill - n;
+          Vec3<Real> pv{0, 0, 0};
+          int nm = 0;
+          if (p.mirror) {
+            // the min(n, M - n) members nearest the wall, in order of depth (ties by index)
+            Real last_d = Real(-1);
+            int last_i = -1;
+            for (; nm < nv && nm < n; ++nm) {
+              Real best_d = Real(1e30);
+              int best_i = -1;
+              for (int j = b; j < e; ++j) {
+                const int i = members(j);
+                const Real d = wall.depth(load3(x, i));
+                const bool after = d > last_d || (d == last_d && i > last_i);
+                if (after && (d < best_d || (d == best_d && i < best_i))) { best_d = d; best_i = i; }
+              }
+              pv -= load3(v, best_i);
+              last_d = best_d;
+              last_i = best_i;
+            }
+          }
           ItemRng<Real> vr(p.seed, RngPurpose::virtual_particles, p.step, uint32_t(c));
-          const Real sd = math::sqrt(Real(nv) * p.kT);
-          const Vec3<Real> pv{sd * vr.normal(), sd * vr.normal(), sd * vr.normal()};
+          const Real sd = math::sqrt(Real(nv - nm) * p.kT);
+          pv += Vec3<Real>{sd * vr.normal(), sd * vr.normal(), sd * vr.normal()};
           vcm = (Real(1) / Real(p.n_fill)) * (sum + pv);
         }
         if (n == 1 && !(walls::has_wall<Wall>::value)) return;

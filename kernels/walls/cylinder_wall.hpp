@@ -31,6 +31,11 @@ template <class Real> struct CylinderWall {
     const Real t = B > Real(0) ? -C / (B + disc) : (disc - B) / A;
     return math::max(t, Real(0));
   }
+  // Distance of an inside point from the wall.
+  KOKKOS_INLINE_FUNCTION Real depth(Vec3<Real> r) const {
+    const Real dx = r.x - cx, dy = r.y - cy;
+    return R - math::sqrt(dx * dx + dy * dy);
+  }
   // A collision cell [lo, lo + a)^3 is cut by the wall if the circle crosses its xy rectangle:
   // nearest point of the rectangle inside and farthest corner outside.
   KOKKOS_INLINE_FUNCTION bool cuts_cell(Vec3<Real> lo, Real a) const {

@@ -7,6 +7,7 @@ template <class Real> struct NoWall {
   KOKKOS_INLINE_FUNCTION bool inside(Vec3<Real>) const { return true; }
   KOKKOS_INLINE_FUNCTION bool escaped(Vec3<Real>, Real) const { return false; }
   KOKKOS_INLINE_FUNCTION Real crossing_time(Vec3<Real>, Vec3<Real>, Real dt) const { return dt + Real(1); }
+  KOKKOS_INLINE_FUNCTION Real depth(Vec3<Real>) const { return Real(1e30); }
   KOKKOS_INLINE_FUNCTION bool cuts_cell(Vec3<Real>, Real) const { return false; }
 };
 template <class W> struct has_wall { static constexpr bool value = true; };

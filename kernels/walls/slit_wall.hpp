@@ -17,6 +17,7 @@ template <class Real> struct SlitWall {
     if (v.y < Real(0)) return math::max((y_lo - r.y) / v.y, Real(0));
     return dt + Real(1);
   }
+  KOKKOS_INLINE_FUNCTION Real depth(Vec3<Real> r) const { return math::min(r.y - y_lo, y_hi - r.y); }
   KOKKOS_INLINE_FUNCTION bool cuts_cell(Vec3<Real> lo, Real a) const {
     const Real y1 = lo.y + a;
     return (lo.y < y_lo && y1 > y_lo) || (lo.y < y_hi && y1 > y_hi);

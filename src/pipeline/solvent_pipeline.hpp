@@ -24,8 +24,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
         profile_bins_("mpcflow::profile_bins", n_bins),
         times_{{"stream"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}} {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
-    const int fill = (s.wall.type != "none" && s.wall.virtual_particles == "fill") ? int(std::lround(s.solvent.density)) : 0;
-    collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill, s.run.seed, 0u};
+    const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
+    collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,
+                s.wall.virtual_particles == "mirror", s.run.seed, 0u};
     const Wall w = wall;
     initialize_solvent(state_, Vec3<Real>{grid_.Lx(), grid_.Ly(), grid_.Lz()}, Real(s.solvent.kT), s.run.seed,
                        [w](Vec3<Real> r) { return w.inside(r); });
@@ -43,7 +44,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
     shift_ = solvent::grid_shift<Real>(collide_.seed, step, grid_.a);
     timed(1, [&] { solvent::build_cell_list(exec, state_.x, shift_, grid_, state_.cells); });
     collide_.step = step;
-    timed(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
+    timed(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
       timed(3, [&] {
         solvent::reorder_by_cell(exec, state_.cells, state_.x, state_.v, state_.x_spare, state_.v_spare);

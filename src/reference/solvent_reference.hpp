@@ -40,6 +40,7 @@ struct CollisionSpec {
   double kT;
   bool thermostat;
   int fill;           // virtual particles fill cut cells up to this count (0: none)
+  bool mirror;        // virtual particles mirror the real ones nearest the wall
   uint64_t seed;
   uint32_t step;
 };

@@ -3,7 +3,9 @@
 // Gaussian with variance (fill - n) kT per component; v_cm over real + virtual; rotation by
 // the matrix R(n, alpha) = cos a I + (1 - cos a) n n^T + sin a [n]_x about a random axis; with
 // the thermostat, the relative kinetic energy about the real mean is rescaled to a Gamma(3(n-1)/2,
-// kT) draw (Marsaglia–Tsang with the same random stream as the kernel).
+// kT) draw (Marsaglia–Tsang with the same random stream as the kernel). Mirror mode: the
+// virtual particles are first the images (-v) of the fill - n real particles nearest the wall.
+#include <algorithm>
 #include <cmath>
 #include "src/reference/random_reference.hpp"
 #include "src/reference/solvent_reference.hpp"
@@ -52,6 +54,11 @@ bool cell_is_cut(const WallSpec<Real>& w, const std::array<double, 3>& lo, doubl
   const double R2 = double(w.radius) * w.radius;
   return near2 < R2 && far2 > R2;
 }
+
+template <class Real> double wall_distance(const WallSpec<Real>& w, const std::array<Real, 3>& r) {
+  if (w.kind == WallKind::slit) return std::min(r[1] - w.y_lo, w.y_hi - r[1]);
+  return w.radius - std::sqrt((r[0] - w.cx) * (r[0] - w.cx) + (r[1] - w.cy) * (r[1] - w.cy));
+}
 }  // namespace
 
 template <class Real>
@@ -72,8 +79,18 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
     const std::array<double, 3> lo{ix * double(box.a) + shift[0], iy * double(box.a) + shift[1],
                                    iz * double(box.a) + shift[2]};
     if (wall.kind != WallKind::none && n < spec.fill && cell_is_cut(wall, lo, box.a)) {
+      int resting = spec.fill - n;
+      if (spec.mirror) {
+        std::vector<std::pair<Real, int>> by_depth;
+        for (int i : list) by_depth.push_back({Real(wall_distance(wall, p.r[i])), i});
+        std::sort(by_depth.begin(), by_depth.end());
+        const int images = std::min(n, spec.fill - n);
+        for (int k = 0; k < images; ++k)
+          for (int d = 0; d < 3; ++d) total[d] -= p.v[by_depth[k].second][d];
+        resting -= images;
+      }
       RandomStream vr(spec.seed, 6u /* virtual_particles */, spec.step, uint32_t(c));
-      const double sd = std::sqrt((spec.fill - n) * spec.kT);
+      const double sd = std::sqrt(resting * spec.kT);
       for (int d = 0; d < 3; ++d) total[d] += sd * vr.normal();
       mass = spec.fill;
     } else if (n == 1) {

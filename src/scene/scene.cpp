@@ -66,7 +66,7 @@ Scene parse_scene(const toml::table& table) {
   w.type = in.choice("wall.type", w.type, {"none", "cylinder", "slit"});
   w.radius = in.real("wall.radius", w.radius, Range::positive());
   w.width = in.real("wall.width", w.width, Range::positive());
-  w.virtual_particles = in.choice("wall.virtual_particles", w.virtual_particles, {"fill", "none"});
+  w.virtual_particles = in.choice("wall.virtual_particles", w.virtual_particles, {"mirror", "fill", "none"});
   // The grid shift moves cells by up to one cell size; a cell must never hold fluid from both
   // sides of the periodic image of the wall, so the box keeps a margin of two cells.
   if (w.type == "cylinder") {

@@ -37,7 +37,7 @@ struct WallSection {
   std::string type = "none";  // "none" | "cylinder" | "slit"
   double radius = 8;          // cylinder, axis at the box centre
   double width = 16;          // slit, plates symmetric about the box centre in y
-  std::string virtual_particles = "fill";  // "fill" | "none"
+  std::string virtual_particles = "mirror";  // "mirror" | "fill" | "none"
 };
 struct OutputSection {
   double profile_bin = 0.5;  // width of the profile bins
