@@ -33,15 +33,21 @@ KOKKOS_INLINE_FUNCTION void stream_one(Vec3<Real>& r, Vec3<Real>& v, const Wall&
     Vec3<Real> r1 = r, v1 = v;
     fly(r1, v1, h, g);
     if (wall.inside(r1)) { r = r1; v = v1; return; }
+    // A fast particle on a short chord near the wall can bounce many times in one step. After
+    // max_bounces it stays at its last contact point (on the wall, velocity reversed) for the
+    // rest of the step: confinement is exact, only that particle's step is truncated.
+    constexpr int max_bounces = 64;
     Real left = h;
-    for (int bounce = 0; bounce < 8; ++bounce) {
+    for (int bounce = 0; bounce < max_bounces; ++bounce) {
       const Real t = wall.crossing_time(r, v, left);
-      if (t >= left) break;
+      if (t >= left) {
+        fly(r, v, left, g);
+        return;
+      }
       fly(r, v, t, g);
       v = -v;
       left -= t;
     }
-    fly(r, v, left, g);
   }
 }
 

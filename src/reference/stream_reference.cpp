@@ -59,15 +59,16 @@ int stream_reference(Particles<Real>& p, const WallSpec<Real>& wall, const BoxSp
       r = r_free;
       v = v_free;
     } else {
+      // at most 64 bounces; a particle still bouncing then waits on the wall for the rest of the step
       Real remaining = h;
-      for (int k = 0; k < 8; ++k) {
+      for (int k = 0; k < 64 && remaining > 0; ++k) {
         const Real t = hit_time(wall, r, v);
-        if (t >= remaining) break;
-        flight(r, v, t, g);
+        const bool hits = t < remaining;
+        flight(r, v, hits ? t : remaining, g);
+        if (!hits) break;
         for (auto& c : v) c = -c;
         remaining -= t;
       }
-      flight(r, v, remaining, g);
     }
     if (wall.kind == WallKind::cylinder) {
       const Real d2 = (r[0] - wall.cx) * (r[0] - wall.cx) + (r[1] - wall.cy) * (r[1] - wall.cy);

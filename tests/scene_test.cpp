@@ -1,0 +1,65 @@
+// Scene validation: every bad input is rejected with a message naming the key, the value and
+// what is allowed.
+#include <gtest/gtest.h>
+#include "src/scene/scene.hpp"
+#include "src/scene/toml_reader.hpp"
+
+using namespace mpcflow;
+
+namespace {
+const char* base = R"(
+[run]
+steps = 10
+[box]
+lx = 20
+ly = 20
+lz = 10
+[solvent]
+density = 10
+[wall]
+type = "cylinder"
+radius = 8
+)";
+
+// Parses the base scene with one override and returns the error message ("" if valid).
+std::string error_of(const std::string& assignment) {
+  toml::table t = toml::parse(base);
+  try {
+    if (!assignment.empty()) apply_override(t, assignment);
+    parse_scene(t);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& assignment, const std::vector<std::string>& must_contain) {
+  const std::string msg = error_of(assignment);
+  ASSERT_FALSE(msg.empty()) << assignment << " was accepted";
+  for (const auto& s : must_contain) EXPECT_NE(msg.find(s), std::string::npos) << "message: " << msg;
+}
+}  // namespace
+
+TEST(Scene, BaseIsValid) {
+  EXPECT_EQ(error_of(""), "");
+  toml::table t = toml::parse(base);
+  const Scene s = parse_scene(t);
+  EXPECT_EQ(s.n_particles(), std::llround(10 * M_PI * 64 * 10));
+}
+
+TEST(Scene, RejectsUnknownKey) { expect_error("solvent.densty=3", {"solvent.densty", "not known"}); }
+TEST(Scene, RejectsWrongType) { expect_error("solvent.density=\"ten\"", {"solvent.density", "\"ten\"", "number"}); }
+TEST(Scene, RejectsNonPositiveDensity) { expect_error("solvent.density=0", {"solvent.density", "0", "(0, 1000]"}); }
+TEST(Scene, RejectsNonPositiveTimeStep) { expect_error("solvent.dt=-0.1", {"solvent.dt", "-0.1", "(0, 10]"}); }
+TEST(Scene, RejectsWallThatDoesNotFit) { expect_error("wall.radius=9.5", {"wall.radius", "9.5", "= 21"}); }
+TEST(Scene, RejectsCellThatDoesNotDivideBox) { expect_error("box.cell=3", {"box.lx", "20", "multiple of box.cell = 3"}); }
+TEST(Scene, RejectsBadChoice) { expect_error("wall.type=\"sphere\"", {"wall.type", "sphere", "\"cylinder\""}); }
+TEST(Scene, RejectsNonIntegerSteps) { expect_error("run.steps=1.5", {"run.steps", "1.5", "integer"}); }
+TEST(Scene, RejectsBadPrecision) { expect_error("run.precision=\"half\"", {"run.precision", "half", "\"float\""}); }
+TEST(Scene, OverrideParsesBareWordsAsStrings) {
+  toml::table t = toml::parse(base);
+  apply_override(t, "wall.type=slit");
+  apply_override(t, "wall.width=12");
+  EXPECT_EQ(parse_scene(t).wall.type, "slit");
+  EXPECT_THROW(apply_override(t, "novalue"), SceneError);
+}

@@ -1,0 +1,53 @@
+// The whole solvent step, Serial against OpenMP: the same seed gives the same trajectory,
+// bitwise, at any thread count (this binary runs at 1 and 2 OpenMP threads under ctest).
+#include <gtest/gtest.h>
+#include "src/pipeline/pipeline.hpp"
+#include "src/scene/scene.hpp"
+
+using namespace mpcflow;
+
+namespace {
+Scene small_scene(const std::string& wall, const std::string& precision) {
+  toml::table t = toml::parse(R"(
+[run]
+seed = 77
+reorder_every = 7
+[box]
+lx = 12
+ly = 12
+lz = 8
+[solvent]
+density = 10
+dt = 0.1
+gravity = 0.05
+[wall]
+radius = 5
+width = 9
+)");
+  t["wall"].as_table()->insert_or_assign("type", wall);
+  t["run"].as_table()->insert_or_assign("precision", precision);
+  return parse_scene(t);
+}
+}  // namespace
+
+class SolventStepDeterminism : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(SolventStepDeterminism, SerialEqualsOpenMP) {
+  const auto [wall, precision] = GetParam();
+  const Scene s = small_scene(wall, precision);
+  auto serial = make_serial_pipeline(s);
+  auto parallel = make_pipeline(s);
+  for (uint32_t step = 0; step < 40; ++step) {
+    serial->advance(step);
+    parallel->advance(step);
+  }
+  const auto a = serial->positions_and_velocities(), b = parallel->positions_and_velocities();
+  ASSERT_EQ(a.size(), b.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+  EXPECT_EQ(differ, 0u) << "of " << a.size() << " coordinates";
+}
+
+INSTANTIATE_TEST_SUITE_P(AllGeometries, SolventStepDeterminism,
+                         ::testing::Combine(::testing::Values("cylinder", "slit", "none"),
+                                            ::testing::Values("double", "float")));
