@@ -34,14 +34,20 @@ int run_command(const std::string& scene_path, const std::string& out, std::vect
   }
   const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
                                        scene.solvent.alpha_deg * M_PI / 180.0);
-  if (!quiet)
+  if (!quiet && scene.membrane.enabled)
+    std::cerr << "[mpcflow] scene '" << scene.run.name << "': membrane of " << scene.membrane.vertices << " vertices ("
+              << scene.membrane.model << "), " << scene.run.warmup << " + " << scene.run.steps << " steps, "
+              << scene.run.precision << ", " << Kokkos::DefaultExecutionSpace::name() << " x"
+              << Kokkos::DefaultExecutionSpace().concurrency() << "\n";
+  else if (!quiet)
     std::cerr << "[mpcflow] scene '" << scene.run.name << "': " << scene.n_particles() << " particles, "
               << scene.run.warmup << " + " << scene.run.steps << " steps, " << scene.run.precision << ", "
               << Kokkos::DefaultExecutionSpace::name() << " x" << Kokkos::DefaultExecutionSpace().concurrency()
               << "; SRD theory eta = " << th.eta << "\n";
   RunResult result;
+  std::unique_ptr<Pipeline> pipeline;
   try {
-    auto pipeline = make_pipeline(scene);
+    pipeline = make_pipeline(scene);
     const bool tty = !quiet && isatty(STDERR_FILENO);
     result = run_scene(scene, *pipeline, tty ? Progress(print_progress) : Progress());
     if (tty) std::fprintf(stderr, "\n");
@@ -51,6 +57,7 @@ int run_command(const std::string& scene_path, const std::string& out, std::vect
   }
   try {
     io::write_run_directory(out, scene, result);
+    pipeline->write_outputs(out);
   } catch (const std::exception& e) {
     std::cerr << "mpcflow: " << e.what() << "\n";
     return 4;

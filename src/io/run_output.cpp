@@ -26,6 +26,16 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
   j["temperature"] = est(r.temperature);
   j["temperature"]["target"] = s.solvent.kT;
   j["viscosity_theory"] = {{"eta", r.eta_theory}, {"eta_kin", r.eta_kin_theory}, {"eta_col", r.eta_col_theory}};
+  for (size_t m = 0; m < r.membranes.size(); ++m) {
+    const MembraneResult& x = r.membranes[m];
+    nlohmann::json o = {{"area", est(x.area)},         {"volume", est(x.volume)},
+                        {"reduced_volume", est(x.reduced_volume)}, {"asphericity", est(x.asphericity)},
+                        {"bending_energy", est(x.bending_energy)}, {"shape_class", x.shape_class}};
+    o["area"]["target"] = s.membrane.area;
+    o["volume"]["target"] = s.membrane.volume;
+    if (m == 0) j["membrane"] = o;
+    else j["membrane_" + std::to_string(m)] = o;
+  }
   if (s.flow()) {
     j["viscosity"] = est(r.viscosity);
     j["viscosity"]["theory"] = r.eta_theory;

@@ -1,5 +1,6 @@
 // Assembles the pipeline from the scene: precision x wall x thermostat are chosen here, once,
 // so the kernels carry no run-time switches for them.
+#include "src/pipeline/membrane_pipeline.hpp"
 #include "src/pipeline/solvent_pipeline.hpp"
 #include "kernels/walls/cylinder_wall.hpp"
 #include "kernels/walls/no_wall.hpp"
@@ -30,6 +31,10 @@ template <class Real, class Exec> std::unique_ptr<Pipeline> with_wall(const Scen
 }
 
 template <class Exec> std::unique_ptr<Pipeline> with_precision(const Scene& s) {
+  if (s.membrane.enabled) {
+    if (s.run.precision == "float") return std::make_unique<MembranePipeline<float, Exec>>(s);
+    return std::make_unique<MembranePipeline<double, Exec>>(s);
+  }
   if (s.run.precision == "float") return with_wall<float, Exec>(s);
   return with_wall<double, Exec>(s);
 }

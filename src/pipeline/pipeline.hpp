@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "src/analysis/membrane_shape.hpp"
 #include "src/scene/scene.hpp"
 
 namespace mpcflow {
@@ -20,6 +21,12 @@ struct StageTime {
   double seconds = 0;
 };
 
+// Shape and bending energy of one membrane at one sampling step.
+struct MembraneSample {
+  MembraneShape shape;
+  double bending_energy = 0;
+};
+
 // Observables of one sampling step.
 struct Sample {
   double temperature = 0;
@@ -27,6 +34,7 @@ struct Sample {
   double kinetic_energy = 0;
   double mean_vz = 0;
   std::vector<std::array<double, 2>> profile;  // per bin {count, sum v_z}
+  std::vector<MembraneSample> membranes;
 };
 
 class Pipeline {
@@ -37,6 +45,8 @@ class Pipeline {
   virtual int n_particles() const = 0;
   virtual const std::vector<StageTime>& stage_times() const = 0;
   virtual std::vector<double> positions_and_velocities() const = 0;  // host copy, for tests
+  // Files a pipeline writes itself into the run directory (membrane snapshots).
+  virtual void write_outputs(const std::string& /*dir*/) const {}
 };
 
 // Builds the pipeline for the scene on the default execution space (OpenMP here, CUDA in a

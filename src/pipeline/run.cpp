@@ -3,6 +3,7 @@
 #include <Kokkos_Timer.hpp>
 #include "src/analysis/poiseuille_fit.hpp"
 #include "src/analysis/srd_theory.hpp"
+#include <map>
 
 namespace mpcflow {
 namespace {
@@ -22,13 +23,39 @@ std::vector<analysis::ProfileBin> to_fit_bins(const std::vector<std::array<doubl
   return bins;
 }
 
+std::vector<MembraneResult> membrane_results(const std::vector<std::vector<MembraneSample>>& samples, int blocks) {
+  std::vector<MembraneResult> out;
+  if (samples.empty()) return out;
+  for (size_t m = 0; m < samples.front().size(); ++m) {
+    std::vector<double> a, v, vs, asph, eb;
+    std::map<std::string, int> classes;
+    for (const auto& s : samples) {
+      const MembraneSample& x = s[m];
+      a.push_back(x.shape.area);
+      v.push_back(x.shape.volume);
+      vs.push_back(x.shape.reduced_volume);
+      asph.push_back(x.shape.asphericity);
+      eb.push_back(x.bending_energy);
+      ++classes[x.shape.shape_class];
+    }
+    MembraneResult r{analysis::block_average(a, blocks), analysis::block_average(v, blocks),
+                     analysis::block_average(vs, blocks), analysis::block_average(asph, blocks),
+                     analysis::block_average(eb, blocks), ""};
+    int best = 0;
+    for (const auto& c : classes)
+      if (c.second > best) { best = c.second; r.shape_class = c.first; }
+    out.push_back(r);
+  }
+  return out;
+}
+
 void check_sample(const Sample& s, int64_t step, const Scene& scene) {
   if (!std::isfinite(s.temperature) || !std::isfinite(s.mean_vz))
     throw InstabilityError("step " + std::to_string(step) + ": temperature or velocity is not finite (NaN/inf)");
   // Without a thermostat gravity heats the fluid steadily; a factor 100 is a blow-up. With it
   // the temperature is held within fluctuations, so a factor 2 already means failure.
   const double limit = scene.solvent.thermostat == "mbs" ? 2.0 : 100.0;
-  if (s.temperature > limit * scene.solvent.kT)
+  if (scene.solvent_enabled && s.temperature > limit * scene.solvent.kT)
     throw InstabilityError("step " + std::to_string(step) + ": kinetic temperature " + std::to_string(s.temperature) +
                            " exceeds " + std::to_string(limit) + " x solvent.kT (energy blow-up)");
 }
@@ -43,6 +70,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
   std::vector<std::vector<std::array<double, 2>>> block_profile(B);
   std::vector<double> temps, vzs;
   std::vector<int> sample_block;
+  std::vector<std::vector<MembraneSample>> membrane_samples;
   Kokkos::Timer timer;
   double last_report = 0;
   for (int64_t step = 0; step < total; ++step) {
@@ -54,6 +82,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
       res.series.push_back({step, s.temperature, s.momentum[0], s.momentum[1], s.momentum[2], s.mean_vz});
       temps.push_back(s.temperature);
       vzs.push_back(s.mean_vz);
+      if (!s.membranes.empty()) membrane_samples.push_back(s.membranes);
       const int b = int(std::min<int64_t>(B - 1, sampled * B / scene.run.steps));
       auto& acc = block_profile[b];
       if (acc.empty()) acc.assign(s.profile.size(), {0.0, 0.0});
@@ -73,6 +102,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
   res.stage_times = pipe.stage_times();
   res.temperature = analysis::block_average(temps, B);
   res.mean_velocity = analysis::block_average(vzs, B);
+  res.membranes = membrane_results(membrane_samples, B);
 
   const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
                                        scene.solvent.alpha_deg * M_PI / 180.0);

@@ -14,6 +14,11 @@ struct SeriesPoint {
 struct ProfileRow {
   double q, density, vz, vz_error, vz_theory;
 };
+// Block averages of one membrane's observables; shape_class is the most frequent class.
+struct MembraneResult {
+  analysis::Estimate area, volume, reduced_volume, asphericity, bending_energy;
+  std::string shape_class;
+};
 struct RunResult {
   int64_t steps = 0;  // total steps run (warm-up + sampled)
   int n_particles = 0;
@@ -25,7 +30,8 @@ struct RunResult {
   analysis::Estimate temperature, viscosity, mean_velocity, slip_velocity, centre_velocity;
   double eta_theory = 0;
   double eta_kin_theory = 0, eta_col_theory = 0;
-  double mean_velocity_theory = 0;  // rho g R^2 / (8 eta_theory) (cylinder), rho g d^2 / (12 eta) (slit)
+  double mean_velocity_theory = 0;
+  std::vector<MembraneResult> membranes;  // rho g R^2 / (8 eta_theory) (cylinder), rho g d^2 / (12 eta) (slit)
 };
 
 // progress(step, total, steps_per_s) is called about twice per second when set.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 #include <toml++/toml.h>
+#include "src/scene/membrane_section.hpp"
 
 namespace mpcflow {
 struct RunSection {
@@ -49,6 +50,8 @@ struct Scene {
   SolventSection solvent;
   WallSection wall;
   OutputSection output;
+  MembraneSection membrane;
+  bool solvent_enabled = true;  // false for a membrane scene without a [solvent] section
   toml::table table;  // the scene as run (file + overrides), copied into the run directory
 
   bool flow() const { return wall.type != "none"; }

@@ -1,0 +1,28 @@
+#pragma once
+// The [membrane] section of a scene (keys in configs/README-membrane.md): one closed membrane,
+// fluid vesicle or RBC (fluid bilayer + fixed spring network), standalone with a Langevin
+// thermostat (coupling to the solvent comes with the coupling stages).
+#include <cstdint>
+#include <string>
+
+namespace mpcflow {
+class TomlReader;
+
+struct MembraneSection {
+  bool enabled = false;          // the scene has a [membrane] section
+  std::string model = "fluid";   // "fluid" | "rbc"
+  int vertices = 500;
+  double area = 407, volume = 450;         // targets: S0 = area / (2 vertices - 4), V0
+  std::string initial_shape = "oblate";    // "sphere" | "oblate"
+  double oblate_ratio = 0.7;               // z axis / equatorial axis of the initial ellipsoid
+  int volume_ramp_steps = 5000;
+  double kappa = 20, k_area = 4000, k_volume = 1, k_el = 0;
+  double k_tether = 80, l_min = 0.67, l_c1 = 0.85, l_c0 = 1.15, l_max = 1.4;  // in mean bonds
+  double kT = 1, mass = 10, friction = 1, dt = 0.01, max_step = 0.1;
+  int substeps = 1, flip_every = 1, min_degree = 3, max_degree = 9;
+  int snapshot_every = 0;  // .vtp every so many steps (0: first and last only)
+};
+
+// Reads membrane.* (only when the section is present) and checks the relations between keys.
+void parse_membrane_section(TomlReader& in, MembraneSection& m);
+}  // namespace mpcflow

@@ -1,0 +1,80 @@
+// The [membrane] scene section (errors name key, value and range) and the standalone membrane
+// pipeline end to end: run_scene, summary values, snapshots.
+#include <gtest/gtest.h>
+#include <filesystem>
+#include <fstream>
+#include "src/io/run_output.hpp"
+#include "src/pipeline/run.hpp"
+#include "src/scene/toml_reader.hpp"
+
+using namespace mpcflow;
+
+namespace {
+const std::string kScene = std::string(MPCFLOW_SOURCE_DIR) + "/configs/vesicle_relax.toml";
+
+std::string error_of(const std::vector<std::string>& sets, const std::string& extra_toml = "") {
+  try {
+    if (extra_toml.empty()) load_scene(kScene, sets, "");
+    else parse_scene(toml::parse(extra_toml));
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(MembraneScene, ParsesTheSceneFiles) {
+  for (const char* f : {"vesicle_relax.toml", "rbc_relax.toml"}) {
+    const Scene s = load_scene(std::string(MPCFLOW_SOURCE_DIR) + "/configs/" + f, {}, "");
+    EXPECT_TRUE(s.membrane.enabled) << f;
+    EXPECT_FALSE(s.solvent_enabled) << f;
+    EXPECT_EQ(s.membrane.vertices, 500);
+  }
+  const Scene rbc = load_scene(std::string(MPCFLOW_SOURCE_DIR) + "/configs/rbc_relax.toml", {}, "");
+  // mu R0^2 / kBT = sqrt(3) k_el R0^2 with R0 = sqrt(A / 4 pi): the paper's 110 within 1%
+  EXPECT_NEAR(std::sqrt(3.0) * rbc.membrane.k_el * rbc.membrane.area / (4 * M_PI), 110.0, 1.1);
+}
+
+TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
+  auto expect = [](const std::string& msg, const std::vector<std::string>& parts) {
+    ASSERT_FALSE(msg.empty());
+    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+  };
+  expect(error_of({"membrane.kappa=-1"}), {"membrane.kappa", "-1"});
+  expect(error_of({"membrane.vertices=5"}), {"membrane.vertices", "5"});
+  expect(error_of({"membrane.model=\"gel\""}), {"membrane.model", "gel", "fluid"});
+  expect(error_of({"membrane.l_c1=1.2"}), {"l_min < l_c1 < l_c0 < l_max"});
+  expect(error_of({"membrane.kapa=3"}), {"membrane.kapa"});
+  expect(error_of({}, "[membrane]\nkappa = 10\n[solvent]\ndensity = 10\n"), {"coupling"});
+  EXPECT_EQ(error_of({}), "");
+}
+
+// A short run of a 162-vertex vesicle through the same path as `mpcflow run`: the summary has
+// the membrane observables near their targets (area within 2%: S0 fixes it to 1%, plus the
+// short-run transient) and the snapshots are written.
+TEST(MembraneScene, PipelineRunsAndWritesOutputs) {
+  const Scene s = load_scene(kScene,
+                             {"membrane.vertices=162", "membrane.area=132", "membrane.volume=140", "run.warmup=200",
+                              "run.steps=200", "run.sample_every=20", "run.blocks=2", "membrane.volume_ramp_steps=100",
+                              "membrane.snapshot_every=100"},
+                             "");
+  auto pipe = make_pipeline(s);
+  const RunResult r = run_scene(s, *pipe);
+  ASSERT_EQ(r.membranes.size(), 1u);
+  EXPECT_NEAR(r.membranes[0].area.value, 132.0, 0.02 * 132.0);
+  EXPECT_GT(r.membranes[0].bending_energy.value, 0.0);
+  EXPECT_FALSE(r.membranes[0].shape_class.empty());
+  const std::string dir = ::testing::TempDir() + "membrane_scene_run";
+  io::write_run_directory(dir, s, r);
+  pipe->write_outputs(dir);
+  const auto j = io::summary_json(s, r);
+  for (const char* k : {"area", "volume", "reduced_volume", "asphericity", "bending_energy"}) {
+    EXPECT_TRUE(j["membrane"][k].contains("value")) << k;
+    EXPECT_TRUE(j["membrane"][k].contains("error")) << k;
+  }
+  EXPECT_TRUE(j["membrane"].contains("shape_class"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000000.vtp"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000400.vtp"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_timeseries.csv"));
+  std::filesystem::remove_all(dir);
+}
