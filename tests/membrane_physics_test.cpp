@@ -81,6 +81,17 @@ TEST(PhysicsMembraneRelax, VesicleReachesDiscocyte) {
   EXPECT_NEAR(area, 407.0, 0.01 * 407.0);
   EXPECT_NEAR(volume, 450.0, 0.01 * 450.0);
   EXPECT_LT(ratio, 0.5);
+
+  // RBC: the relaxed discocyte's bonds become the spring network (k_el = 1.96, mu R0^2 / kBT =
+  // 110), which makes the discocyte its stress-free shape: it must stay a discocyte (every
+  // sample of 3000 further steps).
+  dyn.enable_spring_network(s, 1.96);
+  for (int step = 1; step <= 3000; ++step) {
+    dyn.step(s);
+    if (step % 500 == 0) {
+      EXPECT_EQ(analyse_membrane(s.to_mesh(), 0).shape_class, "discocyte") << "rbc step " << step;
+    }
+  }
 }
 
 // Stiff RBC: k_S = 4000, spring network k_el = 16 (mu R0^2 / kBT = sqrt(3) 16 5.7^2 = 900, the

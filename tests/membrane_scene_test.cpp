@@ -51,14 +51,16 @@ TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
 
 // A short run of a 162-vertex vesicle through the same path as `mpcflow run`: the summary has
 // the membrane observables near their targets (area within 2%: S0 fixes it to 1%, plus the
-// short-run transient) and the snapshots are written.
+// short-run transient) and the snapshots are written. On Serial (make_serial_pipeline): a
+// 162-vertex membrane is all fork/join overhead on OpenMP, and the backends agree (flip and
+// kernel tests).
 TEST(MembraneScene, PipelineRunsAndWritesOutputs) {
   const Scene s = load_scene(kScene,
                              {"membrane.vertices=162", "membrane.area=132", "membrane.volume=140", "run.warmup=200",
                               "run.steps=200", "run.sample_every=20", "run.blocks=2", "membrane.volume_ramp_steps=100",
                               "membrane.snapshot_every=100"},
                              "");
-  auto pipe = make_pipeline(s);
+  auto pipe = make_serial_pipeline(s);
   const RunResult r = run_scene(s, *pipe);
   ASSERT_EQ(r.membranes.size(), 1u);
   EXPECT_NEAR(r.membranes[0].area.value, 132.0, 0.02 * 132.0);

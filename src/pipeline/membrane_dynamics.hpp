@@ -136,6 +136,15 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     }
   }
 
+  // Freezes the current bonds as the RBC network and switches its forces on (the RBC of a
+  // scene gets its network on the relaxed fluid shape, which is then its stress-free shape).
+  void enable_spring_network(MembraneState<Real, Space>& s, double k_el) {
+    s.freeze_spring_network();
+    m_.spring_network = true;
+    m_.k_el = k_el;
+    compute_forces(s);
+  }
+
   // Bending energy of each membrane (host sums in index order).
   std::vector<double> bending_energy(const MembraneState<Real, Space>& s) {
     View1<Real, Space> e("membrane::bending_e", s.n_vertices());

@@ -46,7 +46,10 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
     const MembraneMesh mesh = membrane_initial_mesh(section_);
     model_ = membrane_model(section_, mesh, s.run.seed);
     state_ = MembraneState<Real, Exec>::from_mesh(mesh, {section_.volume});
-    if (model_.spring_network) state_.freeze_spring_network();
+    // the RBC runs as a fluid vesicle until network_step, then its bonds become the network
+    network_pending_ = model_.spring_network && section_.network_step > 0;
+    if (network_pending_) model_.spring_network = false;
+    else if (model_.spring_network) state_.freeze_spring_network();
     dyn_ = std::make_unique<MembraneDynamics<Real, Exec>>(model_, state_);
     dyn_->compute_forces(state_);
     snapshot(0);
@@ -54,6 +57,10 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
 
   void advance(uint32_t step) override {
     Kokkos::Timer t;
+    if (network_pending_ && int64_t(step) == section_.network_step) {
+      dyn_->enable_spring_network(state_, section_.k_el);
+      network_pending_ = false;
+    }
     try {
       dyn_->step(state_);
     } catch (const MembraneInstabilityError& e) {
@@ -132,5 +139,6 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
   std::vector<std::pair<int64_t, Snap>> snapshots_;
   std::ostringstream series_;
   int64_t last_step_ = 0;
+  bool network_pending_ = false;
 };
 }  // namespace mpcflow

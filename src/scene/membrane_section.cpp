@@ -31,6 +31,7 @@ void parse_membrane_section(TomlReader& in, MembraneSection& m) {
   m.flip_every = int(in.integer("membrane.flip_every", m.flip_every, 0, 1000000));
   m.min_degree = int(in.integer("membrane.min_degree", m.min_degree, 3, 6));
   m.max_degree = int(in.integer("membrane.max_degree", m.max_degree, 6, 16));
+  m.network_step = int(in.integer("membrane.network_step", m.network_step, 0, 1000000000));
   m.snapshot_every = int(in.integer("membrane.snapshot_every", m.snapshot_every, 0, 1000000000));
   if (!(m.l_min < m.l_c1 && m.l_c1 < m.l_c0 && m.l_c0 < m.l_max)) {
     std::ostringstream os;

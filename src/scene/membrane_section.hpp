@@ -21,6 +21,7 @@ struct MembraneSection {
   double kT = 1, mass = 10, friction = 1, dt = 0.01, max_step = 0.1;
   int substeps = 1, flip_every = 1, min_degree = 3, max_degree = 9;
   int snapshot_every = 0;  // .vtp every so many steps (0: first and last only)
+  int network_step = 0;    // rbc: step at which the current bonds become the spring network
 };
 
 // Reads membrane.* (only when the section is present) and checks the relations between keys.
