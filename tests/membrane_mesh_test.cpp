@@ -26,7 +26,7 @@ TEST(MembraneMesh, SphereIsClosedAndOutward) {
 
 // The paper's vesicle: 500 vertices, mean triangle area S0 = 0.41 -> area 996 * 0.41 = 408 a^2
 // and mean bond within 3% of a. For a given area the equilateral triangle has the shortest
-// sides, so the mean bond is at least sqrt(4 S0 / sqrt 3) = 0.973 a (measured: 1.005 a).
+// sides, so the mean bond is at least sqrt(4 S0 / sqrt 3) = 0.973 a (measured: 1.004 a).
 TEST(MembraneMesh, PaperVesicleScale) {
   const double r = sphere_radius_for_triangle_area(500, 0.41);
   const MembraneMesh m = make_sphere_mesh(500, r);

@@ -21,13 +21,6 @@ template <class Space> struct MeshTopology {
   View1<int, Space> corner_count, corner;  // rebuild scratch: N+1, 3T
 
   KOKKOS_INLINE_FUNCTION int degree(int i) const { return ring_offset(i + 1) - ring_offset(i); }
-  // Neighbour k (taken modulo the degree) of vertex i.
-  KOKKOS_INLINE_FUNCTION int nb(int i, int k) const {
-    const int d = degree(i);
-    return ring(ring_offset(i) + (k % d + d) % d);
-  }
-  int n_vertices() const { return int(ring_offset.extent(0)) - 1; }
-  int n_triangles() const { return int(triangles.extent(0)); }
   int n_edges() const { return int(edges.extent(0)); }
 };
 }  // namespace mpcflow::membrane

@@ -59,7 +59,6 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     B_ = View1<Real, Space>("membrane::bending_B", n);
     winner_ = View1<int64_t, Space>("membrane::flip_winner", n);
   }
-  const MembraneModel& model() const { return m_; }
   uint32_t substeps_done() const { return substep_; }
   // Flip proposals and acceptances summed over the sweeps done by step().
   const membrane::FlipCount& flips() const { return flips_; }

@@ -69,7 +69,6 @@ template <class Real, class Space = ExecSpace> struct MembraneState {
     Kokkos::deep_copy(springs.offset, topo.ring_offset);
     Kokkos::deep_copy(springs.partner, topo.ring);
   }
-  bool has_springs() const { return springs.offset.extent(0) > 0; }
 
   // Host copy of positions and triangles (membrane ranges as uploaded).
   MembraneMesh to_mesh() const {
