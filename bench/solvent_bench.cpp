@@ -1,0 +1,133 @@
+// Solvent kernels and the full solvent step in the paper's capillary (R = 8, 10 particles per
+// cell), at 1.6e5 (L = 80) and 1.6e6 (L = 800) particles, float and double. Rates are
+// particle-steps per second (items/s). Thread count: set OMP_NUM_THREADS (reported as the
+// "threads" counter). Names: <Kernel>/<geometry>/<precision>/<particles>.
+#include <benchmark/benchmark.h>
+#include <Kokkos_Core.hpp>
+#include <Kokkos_Timer.hpp>
+#include "kernels/observables/cell_temperature.hpp"
+#include "kernels/observables/flow_profile.hpp"
+#include "kernels/solvent/cell_list.hpp"
+#include "kernels/solvent/srd_collision.hpp"
+#include "kernels/solvent/stream.hpp"
+#include "kernels/walls/cylinder_wall.hpp"
+#include "src/pipeline/pipeline.hpp"
+#include "src/state/solvent_state.hpp"
+
+namespace {
+using Exec = Kokkos::DefaultExecutionSpace;
+using namespace mpcflow;
+
+// The capillary of length lz, filled and equilibrated for a few steps (so the cell list and the
+// physical order are those of a running simulation).
+template <class Real> struct Capillary {
+  walls::CylinderWall<Real> wall{Real(8), Real(9), Real(9)};
+  Grid<Real> grid;
+  SolventState<Real, Exec> s;
+  solvent::StreamParams<Real> sp;
+  solvent::CollisionParams<Real> cp;
+  Vec3<Real> shift{0, 0, 0};
+
+  explicit Capillary(int lz)
+      : grid{18, 18, lz, Real(1)},
+        s(int(std::llround(10 * M_PI * 64 * lz)), grid.n_cells()),
+        sp{Real(0.025), Real(0.02), Real(18), Real(18), Real(lz)},
+        cp{Real(0), Real(1), Real(1), 10, true, 1u, 0u} {
+    const auto w = wall;
+    initialize_solvent(s, Vec3<Real>{18, 18, Real(lz)}, Real(1), 1u, [w](Vec3<Real> r) { return w.inside(r); });
+    for (uint32_t k = 0; k < 3; ++k) step(k);
+    solvent::reorder_by_cell(Exec(), s.cells, s.x, s.v, s.x_spare, s.v_spare);
+    s.swap_spares();
+    sort(3);
+  }
+  void sort(uint32_t k) {
+    shift = solvent::grid_shift<Real>(1u, k, Real(1));
+    solvent::build_cell_list(Exec(), s.x, shift, grid, s.cells);
+  }
+  void step(uint32_t k) {
+    solvent::stream(Exec(), s.x, s.v, wall, sp);
+    sort(k);
+    cp.step = k;
+    solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), s.x, s.v, s.cells, shift, grid, wall, cp);
+  }
+};
+
+template <class F> void timed_loop(benchmark::State& state, int64_t items_per_iter, F&& f) {
+  for (auto _ : state) {
+    Kokkos::fence();
+    Kokkos::Timer t;
+    f();
+    Kokkos::fence();
+    state.SetIterationTime(t.seconds());
+  }
+  state.SetItemsProcessed(state.iterations() * items_per_iter);
+  state.counters["threads"] = Exec().concurrency();
+}
+
+template <class Real> void BM_Stream(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  timed_loop(state, c.s.size(), [&] { solvent::stream(Exec(), c.s.x, c.s.v, c.wall, c.sp); });
+}
+template <class Real> void BM_CellSort(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  uint32_t k = 4;
+  timed_loop(state, c.s.size(), [&] { c.sort(k++); });
+}
+template <class Real> void BM_Collision(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  timed_loop(state, c.s.size(), [&] {
+    solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), c.s.x, c.s.v, c.s.cells, c.shift, c.grid, c.wall, c.cp);
+  });
+}
+template <class Real> void BM_Reorder(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  timed_loop(state, c.s.size(), [&] { solvent::reorder_by_cell(Exec(), c.s.cells, c.s.x, c.s.v, c.s.x_spare, c.s.v_spare); });
+}
+template <class Real> void BM_CellTemperature(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  timed_loop(state, c.s.size(), [&] { benchmark::DoNotOptimize(observables::cell_temperature(Exec(), c.s.v, c.s.cells)); });
+}
+template <class Real> void BM_FlowProfile(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  Kokkos::View<double* [2], Kokkos::LayoutRight, Exec::memory_space> bins("bins", 16);
+  const observables::ProfileGeometry<Real> g{observables::ProfileAxis::radial, Real(9), Real(9), Real(0.5)};
+  timed_loop(state, c.s.size(), [&] { observables::flow_profile(Exec(), c.s.x, c.s.v, g, bins); });
+}
+
+// The full step as the program runs it (stream + sort + collision + reordering every 20 steps).
+template <class Real> void BM_SolventStep(benchmark::State& state, int lz) {
+  toml::table t = toml::parse(R"([run]
+reorder_every = 20
+[box]
+lx = 18
+ly = 18
+[solvent]
+gravity = 0.02
+[wall]
+type = "cylinder"
+radius = 8
+)");
+  t["box"].as_table()->insert_or_assign("lz", lz);
+  t["run"].as_table()->insert_or_assign("precision", sizeof(Real) == 4 ? "float" : "double");
+  auto p = make_pipeline(parse_scene(t));
+  uint32_t k = 0;
+  for (; k < 20; ++k) p->advance(k);
+  timed_loop(state, p->n_particles(), [&] { p->advance(k++); });
+}
+
+// Registered by hand so that names are exactly <Kernel>/cylinder/<precision>/<particles>.
+template <class Real> void register_all(const char* precision) {
+  const std::pair<const char*, void (*)(benchmark::State&, int)> kernels[] = {
+      {"Stream", BM_Stream<Real>},          {"CellSort", BM_CellSort<Real>},
+      {"Collision", BM_Collision<Real>},    {"Reorder", BM_Reorder<Real>},
+      {"CellTemperature", BM_CellTemperature<Real>}, {"FlowProfile", BM_FlowProfile<Real>},
+      {"SolventStep", BM_SolventStep<Real>}};
+  for (const auto& [name, fn] : kernels)
+    for (const int lz : {80, 800}) {
+      const long n = std::lround(10 * M_PI * 64 * lz);
+      const std::string full = std::string(name) + "/cylinder/" + precision + "/" + std::to_string(n);
+      benchmark::RegisterBenchmark(full.c_str(), fn, lz)->UseManualTime();
+    }
+}
+const bool registered = (register_all<double>("double"), register_all<float>("float"), true);
+}  // namespace
