@@ -36,8 +36,7 @@ template <class Real> struct Capillary {
     const auto w = wall;
     initialize_solvent(s, Vec3<Real>{18, 18, Real(lz)}, Real(1), 1u, [w](Vec3<Real> r) { return w.inside(r); });
     for (uint32_t k = 0; k < 3; ++k) step(k);
-    solvent::reorder_by_cell(Exec(), s.cells, s.x, s.v, s.x_spare, s.v_spare);
-    s.swap_spares();
+    s.reorder(Exec());
     sort(3);
   }
   void sort(uint32_t k) {
@@ -81,7 +80,7 @@ template <class Real> void BM_Collision(benchmark::State& state, int lz) {
 }
 template <class Real> void BM_Reorder(benchmark::State& state, int lz) {
   Capillary<Real> c(lz);
-  timed_loop(state, c.s.size(), [&] { solvent::reorder_by_cell(Exec(), c.s.cells, c.s.x, c.s.v, c.s.x_spare, c.s.v_spare); });
+  timed_loop(state, c.s.size(), [&] { c.s.reorder(Exec()); });
 }
 template <class Real> void BM_CellTemperature(benchmark::State& state, int lz) {
   Capillary<Real> c(lz);
@@ -95,7 +94,7 @@ template <class Real> void BM_FlowProfile(benchmark::State& state, int lz) {
 }
 
 // The full step as the program runs it (stream + sort + collision + reordering every 20 steps).
-template <class Real> void BM_SolventStep(benchmark::State& state, int lz) {
+template <class Real> void BM_SolventStep(benchmark::State& state, int lz, int reorder_every = 20) {
   toml::table t = toml::parse(R"([run]
 reorder_every = 20
 [box]
@@ -108,6 +107,7 @@ type = "cylinder"
 radius = 8
 )");
   t["box"].as_table()->insert_or_assign("lz", lz);
+  t["run"].as_table()->insert_or_assign("reorder_every", reorder_every);
   t["run"].as_table()->insert_or_assign("precision", sizeof(Real) == 4 ? "float" : "double");
   auto p = make_pipeline(parse_scene(t));
   uint32_t k = 0;
@@ -121,7 +121,7 @@ template <class Real> void register_all(const char* precision) {
       {"Stream", BM_Stream<Real>},          {"CellSort", BM_CellSort<Real>},
       {"Collision", BM_Collision<Real>},    {"Reorder", BM_Reorder<Real>},
       {"CellTemperature", BM_CellTemperature<Real>}, {"FlowProfile", BM_FlowProfile<Real>},
-      {"SolventStep", BM_SolventStep<Real>}};
+      {"SolventStep", [](benchmark::State& st, int lz) { BM_SolventStep<Real>(st, lz); }}};
   for (const auto& [name, fn] : kernels)
     for (const int lz : {80, 800}) {
       const long n = std::lround(10 * M_PI * 64 * lz);
@@ -129,5 +129,12 @@ template <class Real> void register_all(const char* precision) {
       benchmark::RegisterBenchmark(full.c_str(), fn, lz)->UseManualTime();
     }
 }
-const bool registered = (register_all<double>("double"), register_all<float>("float"), true);
+// The full step at several reordering intervals (run.reorder_every), to choose the default.
+void register_reorder_sweep() {
+  for (const int every : {0, 5, 20, 100})
+    benchmark::RegisterBenchmark(("SolventStepReorder/cylinder/double/160850/every_" + std::to_string(every)).c_str(),
+                                 BM_SolventStep<double>, 80, every)
+        ->UseManualTime();
+}
+const bool registered = (register_all<double>("double"), register_all<float>("float"), register_reorder_sweep(), true);
 }  // namespace

@@ -4,6 +4,7 @@
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
+#include "src/state/solvent_state.hpp"
 #include "tests/solvent_fixtures.hpp"
 
 using namespace mpcflow;
@@ -81,6 +82,35 @@ TYPED_TEST(SolventKernels, CellListMatchesReference) {
       ASSERT_EQ(off(c + 1) - off(c), int(members_ref[c].size())) << "cell " << c << " chunks " << chunks;
       for (int j = off(c); j < off(c + 1); ++j) ASSERT_EQ(mem(j), members_ref[c][j - off(c)]);
     }
+  }
+}
+
+// Reordering permutes the particles into cell order exactly as the reference does, and leaves a
+// cell list (identity members, permuted cells) equal to a fresh sort of the new order.
+TYPED_TEST(SolventKernels, ReorderMatchesReference) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  auto p = random_particles<Real>(12000, box, cylinder_spec<Real>(), 13u);
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(5u, 1u, box.a);
+  SolventState<Real, Exec> st(int(p.r.size()), g.n_cells());
+  Kokkos::deep_copy(st.x, to_view<Real, Exec>(p.r, "x"));
+  Kokkos::deep_copy(st.v, to_view<Real, Exec>(p.v, "v"));
+  solvent::build_cell_list(Exec(), st.x, s, g, st.cells);
+  st.reorder(Exec());
+  std::vector<int> cell_ref;
+  std::vector<std::vector<int>> members_ref;
+  reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
+  reference::reorder_reference(p, cell_ref, members_ref);
+  const auto xr = from_view(st.x), vr = from_view(st.v);
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.cells.cell);
+  auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.cells.members);
+  for (size_t k = 0; k < p.r.size(); ++k) {
+    ASSERT_EQ(xr[k], p.r[k]) << k;
+    ASSERT_EQ(vr[k], p.v[k]) << k;
+    ASSERT_EQ(cell(k), cell_ref[k]) << k;
+    ASSERT_EQ(mem(k), int(k));
   }
 }
 

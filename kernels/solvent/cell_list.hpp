@@ -162,17 +162,24 @@ void build_cell_list(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real>
 
 // Physical reordering: permute the SoA arrays into cell order (members), so the collision's
 // gathers and the next sort's scatter walk memory almost sequentially. The buffers `xs`, `vs`
-// receive the permuted data and are swapped with x, v by the caller.
+// receive the permuted data and are swapped with x, v by the caller. The cell list stays valid
+// for the new order: members becomes the identity and cell follows the permutation (written to
+// `cell_spare`, also swapped by the caller), so nothing needs re-sorting.
 template <class Real, class Exec>
-void reorder_by_cell(const Exec& exec, const CellList<Exec>& cl, const Vec3View<Real, Exec>& x,
+void reorder_by_cell(const Exec& exec, CellList<Exec>& cl, const Vec3View<Real, Exec>& x,
                      const Vec3View<Real, Exec>& v, const Vec3View<Real, Exec>& xs,
-                     const Vec3View<Real, Exec>& vs) {
+                     const Vec3View<Real, Exec>& vs, const Kokkos::View<int*, typename Exec::memory_space>& cell_spare) {
   auto members = cl.members;
+  auto cell = cl.cell;
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::reorder"), Kokkos::RangePolicy<Exec>(exec, 0, int(x.extent(0))),
       KOKKOS_LAMBDA(const int k) {
         const int i = members(k);
         for (int d = 0; d < 3; ++d) { xs(k, d) = x(i, d); vs(k, d) = v(i, d); }
+        cell_spare(k) = cell(i);
       });
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("solvent::reorder_identity"), Kokkos::RangePolicy<Exec>(exec, 0, int(x.extent(0))),
+      KOKKOS_LAMBDA(const int k) { members(k) = k; });
 }
 }  // namespace mpcflow::solvent

@@ -46,12 +46,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
     collide_.step = step;
     timed(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
-      timed(3, [&] {
-        solvent::reorder_by_cell(exec, state_.cells, state_.x, state_.v, state_.x_spare, state_.v_spare);
-        state_.swap_spares();
-        // the cell list still describes the old order: rebuild it for the observables
-        solvent::build_cell_list(exec, state_.x, shift_, grid_, state_.cells);
-      });
+      timed(3, [&] { state_.reorder(exec); });
   }
 
   Sample sample() override {

@@ -30,6 +30,22 @@ void cell_list_reference(const Particles<Real>& p, std::array<Real, 3> shift, co
   }
 }
 
+template <class Real>
+void reorder_reference(Particles<Real>& p, std::vector<int>& cell, const std::vector<std::vector<int>>& members) {
+  Particles<Real> out;
+  std::vector<int> out_cell;
+  for (const auto& list : members)
+    for (int i : list) {
+      out.r.push_back(p.r[i]);
+      out.v.push_back(p.v[i]);
+      out_cell.push_back(cell[i]);
+    }
+  p = out;
+  cell = out_cell;
+}
+
+template void reorder_reference<float>(Particles<float>&, std::vector<int>&, const std::vector<std::vector<int>>&);
+template void reorder_reference<double>(Particles<double>&, std::vector<int>&, const std::vector<std::vector<int>>&);
 template std::array<float, 3> grid_shift_reference<float>(uint64_t, uint32_t, float);
 template std::array<double, 3> grid_shift_reference<double>(uint64_t, uint32_t, double);
 template void cell_list_reference<float>(const Particles<float>&, std::array<float, 3>, const BoxSpec<float>&,

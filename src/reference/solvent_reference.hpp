@@ -35,6 +35,10 @@ template <class Real>
 void cell_list_reference(const Particles<Real>& p, std::array<Real, 3> shift, const BoxSpec<Real>& box,
                          std::vector<int>& cell, std::vector<std::vector<int>>& members);
 
+// Reordering into cell order: particle k of the result is particle members-in-cell-order[k].
+template <class Real>
+void reorder_reference(Particles<Real>& p, std::vector<int>& cell, const std::vector<std::vector<int>>& members);
+
 struct CollisionSpec {
   double alpha;       // rotation angle
   double kT;

@@ -10,15 +10,19 @@ namespace mpcflow {
 template <class Real, class Exec> struct SolventState {
   Vec3View<Real, Exec> x, v, x_spare, v_spare;
   solvent::CellList<Exec> cells;
+  Kokkos::View<int*, typename Exec::memory_space> cell_spare;
 
   SolventState(int n, int n_cells)
       : x("mpcflow::solvent_x", n), v("mpcflow::solvent_v", n), x_spare("mpcflow::solvent_x2", n),
-        v_spare("mpcflow::solvent_v2", n), cells(n, n_cells, solvent::default_chunks<Exec>()) {}
+        v_spare("mpcflow::solvent_v2", n), cells(n, n_cells, solvent::default_chunks<Exec>()),
+        cell_spare("mpcflow::cell2", n) {}
   int size() const { return int(x.extent(0)); }
-  // After solvent::reorder_by_cell wrote the permuted arrays into the spares.
-  void swap_spares() {
+  // Particles into cell order (solvent::reorder_by_cell), then the permuted arrays take over.
+  template <class E> void reorder(const E& exec) {
+    solvent::reorder_by_cell(exec, cells, x, v, x_spare, v_spare, cell_spare);
     std::swap(x, x_spare);
     std::swap(v, v_spare);
+    std::swap(cells.cell, cell_spare);
   }
 };
 
