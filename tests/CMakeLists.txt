@@ -6,18 +6,21 @@ target_link_libraries(mpcflow-tests PRIVATE mpcflow_lib mpcflow_reference GTest:
 target_compile_definitions(mpcflow-tests PRIVATE MPCFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Fast tests run at 1 and 2 OpenMP threads (the kernels must not depend on the thread count);
-# the physics validations ("Physics*") run once at 2 threads, as separate ctest entries so
-# ctest -j2 overlaps them.
+# the physics validations ("Physics*") run once at 2 threads. Entries using 2 threads are
+# RUN_SERIAL: oversubscribed OpenMP barriers would slow them many times over under ctest -j.
 foreach(nt 1 2)
   add_test(NAME unit-omp${nt} COMMAND mpcflow-tests --gtest_filter=-Physics*:*/Physics*)
   set_tests_properties(unit-omp${nt} PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=${nt};OMP_PROC_BIND=false" TIMEOUT 900)
+  if(nt GREATER 1)
+    set_tests_properties(unit-omp${nt} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
 add_test(NAME physics COMMAND mpcflow-tests --gtest_filter=Physics*:*/Physics*)
 set_tests_properties(physics PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false"
-  TIMEOUT 1200)
+  TIMEOUT 1200 RUN_SERIAL TRUE)
 
 # End-to-end: the CLI on its scenes, bad input rejected without output.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpcflow>
          ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600)
+set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600 RUN_SERIAL TRUE)
