@@ -38,7 +38,7 @@ TEST(Rng, NormalMoments) {
   const int n = 200000;
   double m1 = 0, m2 = 0, m4 = 0;
   for (int i = 0; i < n / 2; ++i) {
-    mpcflow::ItemRng<double> rng(12345u, mpcflow::RngPurpose::thermostat, 7u, uint32_t(i));
+    mpcflow::ItemRng<double> rng(12345u, mpcflow::RngPurpose::collision, 7u, uint32_t(i));
     for (int k = 0; k < 2; ++k) {
       const double x = rng.normal();
       m1 += x; m2 += x * x; m4 += x * x * x * x;
@@ -55,7 +55,7 @@ TEST(Rng, UnitVectorIsotropic) {
   const int n = 100000;
   double s[3] = {0, 0, 0}, q[3] = {0, 0, 0};
   for (int i = 0; i < n; ++i) {
-    mpcflow::ItemRng<double> rng(99u, mpcflow::RngPurpose::rotation_axis, 3u, uint32_t(i));
+    mpcflow::ItemRng<double> rng(99u, mpcflow::RngPurpose::collision, 3u, uint32_t(i));
     const auto u = rng.unit_vector();
     EXPECT_NEAR(norm(u), 1.0, 1e-12);
     for (int d = 0; d < 3; ++d) { s[d] += u[d]; q[d] += u[d] * u[d]; }

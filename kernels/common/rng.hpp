@@ -4,8 +4,11 @@
 // so every backend and thread count sees the same numbers, and no generator state is stored.
 //   key     = (seed low 32 bits, seed high 32 bits)
 //   counter = (item, draw block, step, purpose)
-// Each counter gives four 32-bit words. Uniforms are (w + 1/2) 2^-32, strictly inside (0, 1);
-// normals come from Box–Muller on consecutive word pairs (both outputs used).
+// Each counter gives four 32-bit words. Uniforms are (w + 1/2) 2^-32, strictly inside (0, 1).
+// Normals: Marsaglia's polar method (pairs (u, v) uniform in the square until s = u^2 + v^2 < 1,
+// then u sqrt(-2 ln s / s) and v sqrt(-2 ln s / s), the second kept for the next call). Unit
+// vectors: Marsaglia (Ann. Math. Stat. 43 (1972) 645), the same rejection pair mapped onto the
+// sphere. Both avoid trigonometric functions, the collision's main arithmetic cost.
 #include <cstdint>
 #include "kernels/common/math.hpp"
 #include "kernels/common/types.hpp"
@@ -52,27 +55,35 @@ template <class Real> class ItemRng {
   // numbers to float precision.
   KOKKOS_INLINE_FUNCTION Real uniform() { return Real((double(word()) + 0.5) * 2.3283064365386963e-10); }
 
-  // Standard normal, Box–Muller; the second value of each pair is kept for the next call.
+  // Standard normal (polar method); the second value of each pair is kept for the next call.
   KOKKOS_INLINE_FUNCTION Real normal() {
     if (have_spare_) { have_spare_ = false; return spare_; }
-    const double u1 = (double(word()) + 0.5) * 2.3283064365386963e-10;
-    const double u2 = (double(word()) + 0.5) * 2.3283064365386963e-10;
-    const double r = math::sqrt(-2.0 * math::log(u1));
-    const double phi = 2.0 * math::pi<double>() * u2;
-    spare_ = Real(r * math::sin(phi));
+    double u, v, s;
+    disc_point(u, v, s);
+    const double f = math::sqrt(-2.0 * math::log(s) / s);
+    spare_ = Real(v * f);
     have_spare_ = true;
-    return Real(r * math::cos(phi));
+    return Real(u * f);
   }
 
-  // Uniform unit vector (isotropic): z uniform in (-1, 1), azimuth uniform.
+  // Uniform unit vector (isotropic): (2u sqrt(1 - s), 2v sqrt(1 - s), 1 - 2s).
   KOKKOS_INLINE_FUNCTION Vec3<Real> unit_vector() {
-    const double z = 2.0 * ((double(word()) + 0.5) * 2.3283064365386963e-10) - 1.0;
-    const double phi = 2.0 * math::pi<double>() * ((double(word()) + 0.5) * 2.3283064365386963e-10);
-    const double s = math::sqrt(1.0 - z * z);
-    return {Real(s * math::cos(phi)), Real(s * math::sin(phi)), Real(z)};
+    double u, v, s;
+    disc_point(u, v, s);
+    const double f = 2.0 * math::sqrt(1.0 - s);
+    return {Real(u * f), Real(v * f), Real(1.0 - 2.0 * s)};
   }
 
  private:
+  // A point uniform in the unit disc (rejection from the square (-1, 1)^2), s = u^2 + v^2 in (0, 1).
+  KOKKOS_INLINE_FUNCTION void disc_point(double& u, double& v, double& s) {
+    do {
+      u = 2.0 * ((double(word()) + 0.5) * 2.3283064365386963e-10) - 1.0;
+      v = 2.0 * ((double(word()) + 0.5) * 2.3283064365386963e-10) - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+  }
+
   uint64_t seed_;
   uint32_t purpose_, step_, item_;
   uint32_t block_ = 0;

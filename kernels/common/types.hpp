@@ -35,7 +35,7 @@ template <class Real> struct Grid {
 // Purposes that key the counter-based RNG (see rng.hpp): one stream per use, so adding a
 // stage never changes the numbers another stage draws.
 enum class RngPurpose : unsigned {
-  init_position = 1, init_velocity = 2, grid_shift = 3, rotation_axis = 4, thermostat = 5,
+  init_position = 1, init_velocity = 2, grid_shift = 3, collision = 4,
   virtual_particles = 6, membrane_langevin = 7, bond_flip = 8, membrane_init = 9
 };
 

@@ -23,8 +23,10 @@
 // relative kinetic energy E of the real particles about their mean is rescaled to a value drawn
 // from Gamma(3(n - 1)/2, kBT) (Marsaglia-Tsang sampling), per cell with n >= 2.
 //
-// Traffic per particle: reads members (int), v (3 Real) twice (cache-hot), writes v.
-// Random numbers per cell: keyed by (seed, step, purpose, cell index).
+// Traffic per particle: reads members (int) and v (3 Real) twice (the second time cache-hot),
+// writes v; in cut cells with mirror virtual particles also x (3 Real).
+// Random numbers per cell: keyed by (seed, step, purpose, cell index); the axis and then the
+// thermostat's Gamma variate come from one stream (one Philox block usually serves both).
 #include "kernels/common/rng.hpp"
 #include "kernels/common/types.hpp"
 #include "kernels/solvent/cell_list.hpp"
@@ -40,14 +42,34 @@ template <class Real> struct CollisionParams {
   uint32_t step;
 };
 
-// Rodrigues rotation of u by alpha about the unit vector n.
+// Rotation by alpha about the unit vector n, times a factor f: the matrix
+// f [cos(alpha) I + (1 - cos(alpha)) n n^T + sin(alpha) [n]_x] (Rodrigues), built once per cell.
+template <class Real> struct Mat3 {
+  Real m[3][3];
+  KOKKOS_INLINE_FUNCTION Vec3<Real> operator*(Vec3<Real> u) const {
+    return {m[0][0] * u.x + m[0][1] * u.y + m[0][2] * u.z, m[1][0] * u.x + m[1][1] * u.y + m[1][2] * u.z,
+            m[2][0] * u.x + m[2][1] * u.y + m[2][2] * u.z};
+  }
+};
 template <class Real>
-KOKKOS_INLINE_FUNCTION Vec3<Real> rotate(Vec3<Real> u, Vec3<Real> n, Real c, Real s) {
-  return c * u + ((Real(1) - c) * dot(n, u)) * n + s * cross(n, u);
+KOKKOS_INLINE_FUNCTION Mat3<Real> rotation(Vec3<Real> n, Real c, Real s, Real f) {
+  const Real k = Real(1) - c;
+  Mat3<Real> r;
+  r.m[0][0] = f * (c + k * n.x * n.x);
+  r.m[0][1] = f * (k * n.x * n.y - s * n.z);
+  r.m[0][2] = f * (k * n.x * n.z + s * n.y);
+  r.m[1][0] = f * (k * n.y * n.x + s * n.z);
+  r.m[1][1] = f * (c + k * n.y * n.y);
+  r.m[1][2] = f * (k * n.y * n.z - s * n.x);
+  r.m[2][0] = f * (k * n.z * n.x - s * n.y);
+  r.m[2][1] = f * (k * n.z * n.y + s * n.x);
+  r.m[2][2] = f * (c + k * n.z * n.z);
+  return r;
 }
 
 // Gamma(k, 1) variate, k >= 1 (Marsaglia & Tsang, ACM TOMS 26 (2000) 363). Deterministic given
-// the stream; the acceptance rate is above 95% for k >= 1.5.
+// the stream; the acceptance rate is above 95% for k >= 1.5. The squeeze u < 1 - 0.0331 z^4
+// accepts most draws without the two logarithms (it implies the full test).
 template <class Real> KOKKOS_INLINE_FUNCTION double gamma_variate(double k, ItemRng<Real>& rng) {
   const double d = k - 1.0 / 3.0, c = 1.0 / math::sqrt(9.0 * d);
   for (;;) {
@@ -56,6 +78,7 @@ template <class Real> KOKKOS_INLINE_FUNCTION double gamma_variate(double k, Item
     if (t <= 0.0) continue;
     const double v = t * t * t;
     const double u = double(rng.uniform());
+    if (u < 1.0 - 0.0331 * (z * z) * (z * z)) return d * v;
     if (math::log(u) < 0.5 * z * z + d - d * v + d * math::log(v)) return d * v;
   }
 }
@@ -74,11 +97,15 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
         const int b = offset(c), e = offset(c + 1), n = e - b;
         if (n == 0) return;
         Vec3<Real> sum{0, 0, 0};
-        for (int j = b; j < e; ++j) sum += load3(v, members(j));
+        Real sum2 = Real(0);
+        for (int j = b; j < e; ++j) {
+          const Vec3<Real> w = load3(v, members(j));
+          sum += w;
+          sum2 += norm2(w);
+        }
         const Vec3<Real> u = (Real(1) / Real(n)) * sum;
         Vec3<Real> vcm = u;
-        const Vec3<Real> lo = cell_corner(c, shift, g);
-        if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(lo, g.a)) {
+        if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(cell_corner(c, shift, g), g.a)) {
           const int nv = p.n_fill - n;
           Vec3<Real> pv{0, 0, 0};
           int nm = 0;
@@ -106,21 +133,21 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
           vcm = (Real(1) / Real(p.n_fill)) * (sum + pv);
         }
         if (n == 1 && !(walls::has_wall<Wall>::value)) return;
-        ItemRng<Real> rng(p.seed, RngPurpose::rotation_axis, p.step, uint32_t(c));
+        ItemRng<Real> rng(p.seed, RngPurpose::collision, p.step, uint32_t(c));
         const Vec3<Real> axis = rng.unit_vector();
-        const Vec3<Real> u_new = vcm + rotate(u - vcm, axis, p.cos_a, p.sin_a);
+        const Mat3<Real> rot = rotation(axis, p.cos_a, p.sin_a, Real(1));
+        const Vec3<Real> u_new = vcm + rot * (u - vcm);
         Real scale = Real(1);
         if (Thermostat && n >= 2) {
-          Real e_rel = Real(0);
-          for (int j = b; j < e; ++j) e_rel += norm2(load3(v, members(j)) - u);
-          e_rel *= Real(0.5);
-          ItemRng<Real> tr(p.seed, RngPurpose::thermostat, p.step, uint32_t(c));
-          const double target = p.kT * gamma_variate(1.5 * (n - 1), tr);
-          if (e_rel > Real(0)) scale = Real(math::sqrt(target / double(e_rel)));
+          // relative kinetic energy about u, one pass: (sum |v|^2 - n |u|^2) / 2
+          const double e_rel = 0.5 * (double(sum2) - double(n) * double(norm2(u)));
+          const double target = p.kT * gamma_variate(1.5 * (n - 1), rng);
+          if (e_rel > 0.0) scale = Real(math::sqrt(target / e_rel));
         }
+        const Mat3<Real> m = rotation(axis, p.cos_a, p.sin_a, scale);
         for (int j = b; j < e; ++j) {
           const int i = members(j);
-          store3(v, i, u_new + scale * rotate(load3(v, i) - u, axis, p.cos_a, p.sin_a));
+          store3(v, i, u_new + m * (load3(v, i) - u));
         }
       });
 }

@@ -35,23 +35,34 @@ uint32_t RandomStream::next_word() {
 
 double RandomStream::uniform() { return (next_word() + 0.5) / 4294967296.0; }
 
+// Marsaglia's polar method: (u, v) uniform in the square, kept once inside the unit disc.
+void RandomStream::disc(double& u, double& v, double& s) {
+  for (;;) {
+    u = 2.0 * uniform() - 1.0;
+    v = 2.0 * uniform() - 1.0;
+    s = u * u + v * v;
+    if (s > 0.0 && s < 1.0) return;
+  }
+}
+
 double RandomStream::normal() {
   if (spare_ready_) {
     spare_ready_ = false;
     return spare_;
   }
-  const double u1 = uniform(), u2 = uniform();
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * M_PI * u2;
-  spare_ = radius * std::sin(angle);
+  double u, v, s;
+  disc(u, v, s);
+  const double scale = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = v * scale;
   spare_ready_ = true;
-  return radius * std::cos(angle);
+  return u * scale;
 }
 
+// Marsaglia (1972): a disc point (u, v) maps to the sphere point (2u sqrt(1-s), 2v sqrt(1-s), 1-2s).
 std::array<double, 3> RandomStream::unit_vector() {
-  const double z = 2.0 * uniform() - 1.0;
-  const double phi = 2.0 * M_PI * uniform();
-  const double rho = std::sqrt(1.0 - z * z);
-  return {rho * std::cos(phi), rho * std::sin(phi), z};
+  double u, v, s;
+  disc(u, v, s);
+  const double w = std::sqrt(1.0 - s);
+  return {2.0 * u * w, 2.0 * v * w, 1.0 - 2.0 * s};
 }
 }  // namespace mpcflow::reference

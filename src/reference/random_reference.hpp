@@ -2,7 +2,8 @@
 // Reference random numbers, written independently of kernels/common/rng.hpp from the Philox
 // paper (Salmon et al. 2011) and the mapping documented in docs/physics.md:
 // key = seed, counter = (item, block, step, purpose); uniform = (w + 1/2) / 2^32;
-// normals by Box–Muller on word pairs (cos first, sin kept); unit vector from (z, phi).
+// normals by Marsaglia's polar method (first value returned, second kept); unit vectors by
+// Marsaglia's 1972 disc-to-sphere map.
 #include <array>
 #include <cstdint>
 
@@ -18,6 +19,7 @@ class RandomStream {
 
  private:
   uint32_t next_word();
+  void disc(double& u, double& v, double& s);
   uint64_t seed_;
   uint32_t purpose_, step_, item_, block_ = 0;
   std::array<uint32_t, 4> words_{};

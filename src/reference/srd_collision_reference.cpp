@@ -98,15 +98,14 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
     }
     std::array<double, 3> vcm;
     for (int d = 0; d < 3; ++d) vcm[d] = total[d] / mass;
-    RandomStream ar(spec.seed, 4u /* rotation_axis */, spec.step, uint32_t(c));
+    RandomStream ar(spec.seed, 4u /* collision: axis, then thermostat */, spec.step, uint32_t(c));
     const Mat3 R = rotation_matrix(ar.unit_vector(), spec.alpha);
     double scale = 1.0;
     if (spec.thermostat && n >= 2) {
       double e = 0;
       for (int i : list)
         for (int d = 0; d < 3; ++d) e += 0.5 * (p.v[i][d] - u[d]) * (p.v[i][d] - u[d]);
-      RandomStream tr(spec.seed, 5u /* thermostat */, spec.step, uint32_t(c));
-      const double target = spec.kT * gamma_draw(1.5 * (n - 1), tr);
+      const double target = spec.kT * gamma_draw(1.5 * (n - 1), ar);
       if (e > 0) scale = std::sqrt(target / e);
     }
     // new real mean: vcm + R (u - vcm); new velocity: that + scale R (v - u)
