@@ -56,4 +56,17 @@ check "error says what fits" grep -q "wall.radius' = 12" "$tmp/err4"
 
 "$exe" check "$src/configs/poiseuille_cylinder.toml" >"$tmp/check"
 check "check prints the SRD viscosity of the default scene (20.1066)" grep -q "eta = 20.1066" "$tmp/check"
+# Standalone membrane scene: summary.json's membrane object, snapshots, bad membrane keys.
+"$exe" run "$src/configs/vesicle_relax.toml" --out "$tmp/ves" --steps 100 --set run.warmup=50 \
+  --set run.sample_every=10 -q
+check "vesicle run exits 0" test $? -eq 0
+for key in membrane area volume reduced_volume asphericity bending_energy shape_class; do
+  check "vesicle summary.json has $key" grep -q "\"$key\"" "$tmp/ves/summary.json"
+done
+check "vesicle run writes .vtp snapshots" test -s "$tmp/ves/membrane_000000150.vtp"
+check "vesicle run writes membrane_timeseries.csv" test -s "$tmp/ves/membrane_timeseries.csv"
+"$exe" run "$src/configs/vesicle_relax.toml" --out "$tmp/bad5" --set membrane.kappa=-3 2>"$tmp/err5"
+check "negative kappa exits 2" test $? -eq 2
+check "error names membrane.kappa" grep -q "membrane.kappa' = -3" "$tmp/err5"
+check "bad membrane scene writes no directory" test ! -e "$tmp/bad5"
 exit $fail
