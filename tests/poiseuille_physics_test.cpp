@@ -43,7 +43,7 @@ const char* slit = R"(
 [run]
 seed = 4
 warmup = 2500
-steps = 6000
+steps = 12000
 [box]
 lx = 12
 ly = 18
@@ -58,7 +58,7 @@ type = "slit"
 width = 16
 )";
 
-// Tolerances: the issue's 3% on eta. The statistical error of these runs is 0.5–1% (checked:
+// Tolerances: the issue's 3% on eta. The statistical error of these runs is 0.8–1.2% (checked:
 // the block error must itself be below 1.5%, so a pass is not luck), and the discretization
 // bias of the fit over 16 bins is below 0.5%. Slip below 2% of the centre velocity; the
 // profile must be parabolic: every bin within 4 of its standard errors plus 3% of v_max (the
@@ -86,7 +86,7 @@ TEST(PhysicsPoiseuille, SlitDefaultParameters) { expect_poiseuille(run(slit), "s
 // for a centre velocity of 0.22, as in the default set.
 TEST(PhysicsPoiseuille, CylinderOtherParameters) {
   expect_poiseuille(run(cylinder, {"solvent.alpha=130", "solvent.dt=0.1", "solvent.density=5", "solvent.gravity=0.011",
-                                   "run.warmup=1500", "run.steps=8000"}),
+                                   "run.warmup=1500", "run.steps=16000"}),
                     "cylinder, alpha 130, h 0.1, M 5");
 }
 
