@@ -17,6 +17,9 @@ check "--help exits 0 and lists the commands" grep -q "run" "$tmp/help"
 "$exe" run --help >"$tmp/runhelp" 2>&1
 check "run --help explains --set" grep -q -- "--set" "$tmp/runhelp"
 
+"$exe" run --out "$tmp/default" --steps 20 --set run.warmup=0 --set box.lz=4 -q
+check "default scene (no file) runs" grep -q '"poiseuille_cylinder"' "$tmp/default/summary.json"
+
 "$exe" run "$src/configs/bulk_equilibrium.toml" --out "$tmp/bulk" --steps 100 --set run.warmup=10 -q
 check "bulk run exits 0" test $? -eq 0
 for key in scene steps wall_time_s particle_steps_per_s temperature; do
