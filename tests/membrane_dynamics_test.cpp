@@ -148,3 +148,26 @@ TEST(MembraneStability, TooLargeTimeStepIsReported) {
   EXPECT_NE(message.find("largest force there: "), std::string::npos) << message;
   std::printf("[stability] %s\n", message.c_str());
 }
+
+// The whole membrane step (Langevin substeps, flip sweeps, topology rebuilds) gives the same
+// trajectory bit for bit on Serial and OpenMP: forces are gathers in a fixed order, volumes
+// serial sums per membrane, random numbers counter-based.
+TEST(MembraneDynamicsDeterminism, SerialEqualsOpenMP) {
+  RestSphere rs;
+  rs.model.gamma = 1.0;
+  rs.model.dt = 0.01;
+  rs.model.flip_every = 1;
+  auto run = [&](auto space_tag) {
+    using Space = decltype(space_tag);
+    auto s = MembraneState<double, Space>::from_mesh(rs.mesh, rs.v0);
+    MembraneDynamics<double, Space> dyn(rs.model, s);
+    dyn.compute_forces(s);
+    for (int k = 0; k < 200; ++k) dyn.step(s);
+    return std::make_pair(test::to_host(s.x), s.to_mesh().triangles);
+  };
+  const auto serial = run(Kokkos::Serial());
+  const auto omp = run(Kokkos::DefaultExecutionSpace());
+  EXPECT_EQ(serial.second, omp.second);
+  ASSERT_EQ(serial.first.size(), omp.first.size());
+  for (size_t i = 0; i < serial.first.size(); ++i) EXPECT_EQ(serial.first[i], omp.first[i]) << "vertex " << i;
+}
