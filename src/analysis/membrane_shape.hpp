@@ -1,7 +1,7 @@
 #pragma once
 // Shape descriptors of one membrane of a mesh (host, double, Eigen): area, volume, reduced
 // volume V* = V / (4 pi R0^3 / 3) with R0 = sqrt(A / 4 pi), gyration-tensor eigenvalues,
-// asphericity and a shape class (criteria in docs/physics-membrane.md).
+// asphericity and a shape class (criteria in docs/physics.md §6).
 #include <array>
 #include <string>
 #include <vector>

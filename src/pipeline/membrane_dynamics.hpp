@@ -20,7 +20,7 @@ namespace mpcflow {
 struct MembraneModel {
   double kappa = 20, k_S = 4000, S0 = 0.41, k_V = 1;
   // Tether and excluded volume: limits as multiples of the initial mean bond length b (see
-  // docs/physics-membrane.md): the flat middle [l_c1, l_c0] brackets b, l_max = 1.4 b admits the
+  // docs/physics.md §6): the flat middle [l_c1, l_c0] brackets b, l_max = 1.4 b admits the
   // longest bonds of the initial sphere mesh (1.29 b), and a vertex cannot pass through a
   // triangle without either coming within l_c1 of its corners or stretching its area far from S0.
   double k_b = 80, l_min = 0.67, l_c1 = 0.85, l_c0 = 1.15, l_max = 1.4, bond_length = 1;

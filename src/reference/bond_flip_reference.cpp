@@ -10,7 +10,7 @@
 
 namespace mpcflow::reference {
 namespace {
-constexpr unsigned kPurposeBondFlip = 8;  // RngPurpose::bond_flip, docs/physics-membrane.md
+constexpr unsigned kPurposeBondFlip = 8;  // RngPurpose::bond_flip, docs/physics.md §6
 
 std::array<uint32_t, 4> draw(const RefFlipParams& p, int u, int w) {
   const int lo = std::min(u, w), hi = std::max(u, w);

@@ -1,5 +1,5 @@
 #pragma once
-// The [membrane] section of a scene (keys in configs/README-membrane.md): one closed membrane,
+// The [membrane] section of a scene (keys in configs/README.md): one closed membrane,
 // fluid vesicle or RBC (fluid bilayer + fixed spring network), standalone with a Langevin
 // thermostat (coupling to the solvent comes with the coupling stages).
 #include <cstdint>
