@@ -74,7 +74,8 @@ void expect_poiseuille(const RunResult& r, const char* what) {
   double vmax = 0;
   for (const auto& b : r.profile) vmax = std::max(vmax, b.vz_theory);
   for (const auto& b : r.profile) {
-    if (b.vz_theory > 0) EXPECT_NEAR(b.vz, b.vz_theory, 4 * b.vz_error + 0.03 * vmax) << "bin at q = " << b.q;
+    if (b.vz_theory <= 0) continue;
+    EXPECT_NEAR(b.vz, b.vz_theory, 4 * b.vz_error + 0.03 * vmax) << "bin at q = " << b.q;
   }
 }
 }  // namespace
