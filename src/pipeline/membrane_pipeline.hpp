@@ -11,6 +11,7 @@
 #include "src/io/membrane_vtp.hpp"
 #include "src/pipeline/membrane_dynamics.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/state/host_snapshot.hpp"
 
 namespace mpcflow {
 // The model parameters of a [membrane] section for a given initial mesh.
@@ -97,14 +98,7 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
 
   int n_particles() const override { return state_.n_vertices(); }
   const std::vector<StageTime>& stage_times() const override { return times_; }
-  std::vector<double> positions_and_velocities() const override {
-    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.x);
-    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.v);
-    std::vector<double> out;
-    for (int i = 0; i < state_.n_vertices(); ++i)
-      for (int d = 0; d < 3; ++d) { out.push_back(hx(i, d)); out.push_back(hv(i, d)); }
-    return out;
-  }
+  std::vector<double> positions_and_velocities() const override { return host_snapshot(state_.x, state_.v); }
 
   void write_outputs(const std::string& dir) const override {
     io::write_file_atomic(dir + "/membrane_timeseries.csv",

@@ -9,6 +9,7 @@
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/state/host_snapshot.hpp"
 #include "src/state/solvent_state.hpp"
 
 namespace mpcflow {
@@ -69,14 +70,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
 
   int n_particles() const override { return state_.size(); }
   const std::vector<StageTime>& stage_times() const override { return times_; }
-  std::vector<double> positions_and_velocities() const override {
-    auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.x);
-    auto hv = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), state_.v);
-    std::vector<double> out;
-    for (int i = 0; i < state_.size(); ++i)
-      for (int d = 0; d < 3; ++d) { out.push_back(hx(i, d)); out.push_back(hv(i, d)); }
-    return out;
-  }
+  std::vector<double> positions_and_velocities() const override { return host_snapshot(state_.x, state_.v); }
 
  private:
   template <class F> void timed(int k, F&& f) {
