@@ -9,7 +9,7 @@
 
 namespace mpcflow::test {
 // Long physics runs of one 500-vertex membrane use the Serial backend: at this size a kernel is
-// a few microseconds of work and OpenMP fork/join dominates (bench/RESULTS-membrane.md);
+// a few microseconds of work and OpenMP fork/join dominates (bench/RESULTS.md);
 // Serial and OpenMP give identical results (MembraneFlip.SerialEqualsOpenMP, kernel tests).
 using PhysicsSpace = Kokkos::Serial;
 // An n-vertex sphere with bonds ~ bond, every coordinate displaced uniformly in
