@@ -11,6 +11,7 @@ endif()
 option(MPCFLOW_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(MPCFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MPCFLOW_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(MPCFLOW_CUDA "Require a Kokkos with the CUDA backend (preset cuda, cmake/cuda.cmake)" OFF)
 
 find_package(Kokkos REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -26,6 +27,7 @@ target_compile_options(mpcflow_options INTERFACE
 if(MPCFLOW_NATIVE AND NOT Kokkos_ENABLE_CUDA)
   target_compile_options(mpcflow_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
 endif()
+include(cmake/cuda.cmake)
 
 # Header-only kernels: no I/O, no configuration, templates on Real and execution space.
 add_library(mpcflow_kernels INTERFACE)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what mpcflow's build needs on Debian 12 and builds Kokkos 3.4.01 (OpenMP + Serial)
 # from Debian's trilinos source package into a project-local prefix, reused on later runs.
-#   MPCFLOW_WITH_CUDA=1  also build the CUDA Kokkos (see scripts/setup-kokkos-cuda.sh)
+#   MPCFLOW_WITH_CUDA=1  also build Kokkos CUDA+Serial (sm_80, nvcc from CUDA_HOME, default
+#                        /usr/local/cuda) into .deps/kokkos-cuda, with scripts/patches applied
 #   Kokkos_ROOT=...      use that Kokkos instead of building one
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -49,16 +50,37 @@ if [ ! -f "$src/CMakeLists.txt" ]; then
   rm -rf "$tmp"
 fi
 
-build_kokkos() {  # prefix, extra cmake args...
-  local prefix=$1; shift
+build_kokkos() {  # source, prefix, extra cmake args...
+  local source=$1 prefix=$2; shift 2
   [ -f "$prefix/lib/cmake/Kokkos/KokkosConfig.cmake" ] && return 0
   local bdir="$deps/build/$(basename "$prefix")"
   rm -rf "$bdir"
-  cmake -S "$src" -B "$bdir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" \
+  cmake -S "$source" -B "$bdir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" \
         -DCMAKE_CXX_STANDARD=17 -DKokkos_ENABLE_TESTS=OFF -DKokkos_ENABLE_EXAMPLES=OFF "$@" >/dev/null
   cmake --build "$bdir" -j"$(nproc)" >/dev/null
   cmake --install "$bdir" >/dev/null
   rm -rf "$bdir"
 }
 echo "setup: Kokkos 3.4.01 OpenMP+Serial in $deps/kokkos-openmp"
-build_kokkos "$deps/kokkos-openmp" -DKokkos_ENABLE_OPENMP=ON -DKokkos_ENABLE_SERIAL=ON
+build_kokkos "$src" "$deps/kokkos-openmp" -DKokkos_ENABLE_OPENMP=ON -DKokkos_ENABLE_SERIAL=ON
+
+[ "${MPCFLOW_WITH_CUDA:-0}" = 1 ] || exit 0
+# CUDA: the patched copy of the source builds with nvcc 13 (see the patch's header). The prefix
+# records the patch it was built with, so a changed patch rebuilds it.
+command -v nvcc >/dev/null || export PATH="${CUDA_HOME:-/usr/local/cuda}/bin:$PATH"
+command -v nvcc >/dev/null || {
+  echo "setup: no nvcc on PATH or in ${CUDA_HOME:-/usr/local/cuda}/bin; set CUDA_HOME" >&2; exit 1; }
+patch_file="$root/scripts/patches/kokkos-3.4.01-cuda13.patch"
+cuda_src="$deps/src/kokkos-3.4.01-cuda13"
+cuda_prefix="$deps/kokkos-cuda"
+patch_sum=$(sha256sum "$patch_file" | cut -d' ' -f1)
+if [ "$(cat "$cuda_prefix/mpcflow-patch.sha256" 2>/dev/null)" != "$patch_sum" ]; then
+  rm -rf "$cuda_prefix" "$cuda_src"
+  cp -a "$src" "$cuda_src"
+  patch -s -p1 -d "$cuda_src" < "$patch_file"
+fi
+echo "setup: Kokkos 3.4.01 CUDA+Serial (sm_80) in $cuda_prefix"
+build_kokkos "$cuda_src" "$cuda_prefix" -DCMAKE_CXX_COMPILER="$cuda_src/bin/nvcc_wrapper" \
+  -DKokkos_ENABLE_CUDA=ON -DKokkos_ENABLE_CUDA_LAMBDA=ON -DKokkos_ENABLE_SERIAL=ON \
+  -DKokkos_ARCH_AMPERE80=ON
+echo "$patch_sum" > "$cuda_prefix/mpcflow-patch.sha256"
