@@ -4,6 +4,7 @@
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
+#include "src/state/solvent_state.hpp"
 #include "tests/solvent_fixtures.hpp"
 
 using namespace mpcflow;
@@ -84,6 +85,35 @@ TYPED_TEST(SolventKernels, CellListMatchesReference) {
   }
 }
 
+// Reordering permutes the particles into cell order exactly as the reference does, and leaves a
+// cell list (identity members, permuted cells) equal to a fresh sort of the new order.
+TYPED_TEST(SolventKernels, ReorderMatchesReference) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  auto p = random_particles<Real>(12000, box, cylinder_spec<Real>(), 13u);
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(5u, 1u, box.a);
+  SolventState<Real, Exec> st(int(p.r.size()), g.n_cells());
+  Kokkos::deep_copy(st.x, to_view<Real, Exec>(p.r, "x"));
+  Kokkos::deep_copy(st.v, to_view<Real, Exec>(p.v, "v"));
+  solvent::build_cell_list(Exec(), st.x, s, g, st.cells);
+  st.reorder(Exec());
+  std::vector<int> cell_ref;
+  std::vector<std::vector<int>> members_ref;
+  reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
+  reference::reorder_reference(p, cell_ref, members_ref);
+  const auto xr = from_view(st.x), vr = from_view(st.v);
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.cells.cell);
+  auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), st.cells.members);
+  for (size_t k = 0; k < p.r.size(); ++k) {
+    ASSERT_EQ(xr[k], p.r[k]) << k;
+    ASSERT_EQ(vr[k], p.v[k]) << k;
+    ASSERT_EQ(cell(k), cell_ref[k]) << k;
+    ASSERT_EQ(mem(k), int(k));
+  }
+}
+
 namespace {
 // The kernel rotates with Rodrigues' formula in Real, the reference with a rotation matrix in
 // double: agreement to round-off of the working precision times the velocity scale (~5).
@@ -91,7 +121,7 @@ template <class Real> double collision_tol() { return sizeof(Real) == 4 ? 5e-5 :
 
 template <class Real, class Exec, class Wall, bool Thermo>
 void check_collision(const reference::BoxSpec<Real>& box, const reference::WallSpec<Real>& spec,
-                     const Wall& wall, int fill) {
+                     const Wall& wall, int fill, bool mirror = false) {
   auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 5u, 1.0, 0.3);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
@@ -100,12 +130,12 @@ void check_collision(const reference::BoxSpec<Real>& box, const reference::WallS
   solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
   solvent::build_cell_list(Exec(), x, s, g, cl);
   const double alpha = 130.0 * M_PI / 180.0;
-  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), fill, 3u, 9u};
-  solvent::srd_collision<Real, Wall, Thermo>(Exec(), v, cl, s, g, wall, cp);
+  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), fill, mirror, 3u, 9u};
+  solvent::srd_collision<Real, Wall, Thermo>(Exec(), x, v, cl, s, g, wall, cp);
   std::vector<int> cell_ref;
   std::vector<std::vector<int>> members_ref;
   reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
-  reference::srd_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, 3u, 9u});
+  reference::srd_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, mirror, 3u, 9u});
   const auto vr = from_view(v);
   for (size_t i = 0; i < p.r.size(); ++i)
     for (int d = 0; d < 3; ++d)
@@ -136,4 +166,16 @@ TYPED_TEST(SolventKernels, CollisionSlitVirtualMatchesReference) {
   using Real = typename TypeParam::Real;
   check_collision<Real, typename TypeParam::Exec, walls::SlitWall<Real>, true>(
       slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(), 10);
+}
+
+TYPED_TEST(SolventKernels, CollisionCylinderMirrorMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::CylinderWall<Real>, true>(
+      cylinder_box<Real>(), cylinder_spec<Real>(), cylinder_wall<Real>(), 10, true);
+}
+
+TYPED_TEST(SolventKernels, CollisionSlitMirrorMatchesReference) {
+  using Real = typename TypeParam::Real;
+  check_collision<Real, typename TypeParam::Exec, walls::SlitWall<Real>, false>(
+      slit_box<Real>(), slit_spec<Real>(), slit_wall<Real>(), 10, true);
 }
