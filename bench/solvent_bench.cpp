@@ -95,7 +95,7 @@ template <class Real> void BM_FlowProfile(benchmark::State& state, int lz) {
 
 // The full step as the program runs it (stream + sort + collision + reordering every 20 steps).
 template <class Real> void BM_SolventStep(benchmark::State& state, int lz, int reorder_every = 20) {
-  toml::table t = toml::parse(R"([run]
+  const std::string t = (R"([run]
 reorder_every = 20
 [box]
 lx = 18
@@ -106,10 +106,8 @@ gravity = 0.02
 type = "cylinder"
 radius = 8
 )");
-  t["box"].as_table()->insert_or_assign("lz", lz);
-  t["run"].as_table()->insert_or_assign("reorder_every", reorder_every);
-  t["run"].as_table()->insert_or_assign("precision", sizeof(Real) == 4 ? "float" : "double");
-  auto p = make_pipeline(parse_scene(t));
+  auto p = make_pipeline(load_scene("", {"box.lz=" + std::to_string(lz), "run.reorder_every=" + std::to_string(reorder_every),
+                                         std::string("run.precision=") + (sizeof(Real) == 4 ? "float" : "double")}, t));
   uint32_t k = 0;
   for (; k < 20; ++k) p->advance(k);
   timed_loop(state, p->n_particles(), [&] { p->advance(k++); });

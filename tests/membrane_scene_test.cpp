@@ -5,7 +5,6 @@
 #include <fstream>
 #include "src/io/run_output.hpp"
 #include "src/pipeline/run.hpp"
-#include "src/scene/toml_reader.hpp"
 
 using namespace mpcflow;
 
@@ -15,7 +14,7 @@ const std::string kScene = std::string(MPCFLOW_SOURCE_DIR) + "/configs/vesicle_r
 std::string error_of(const std::vector<std::string>& sets, const std::string& extra_toml = "") {
   try {
     if (extra_toml.empty()) load_scene(kScene, sets, "");
-    else parse_scene(toml::parse(extra_toml));
+    else load_scene("", {}, extra_toml);
   } catch (const SceneError& e) {
     return e.what();
   }

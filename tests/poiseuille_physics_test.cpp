@@ -5,15 +5,12 @@
 #include <cmath>
 #include "src/pipeline/run.hpp"
 #include "src/scene/scene.hpp"
-#include "src/scene/toml_reader.hpp"
 
 using namespace mpcflow;
 
 namespace {
 RunResult run(const std::string& toml_text, const std::vector<std::string>& overrides = {}) {
-  toml::table t = toml::parse(toml_text);
-  for (const auto& o : overrides) apply_override(t, o);
-  const Scene s = parse_scene(t);
+  const Scene s = load_scene("", overrides, toml_text);
   auto p = make_pipeline(s);
   return run_scene(s, *p);
 }

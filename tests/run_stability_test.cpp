@@ -29,7 +29,7 @@ class FailingPipeline final : public Pipeline {
 };
 
 Scene bulk() {
-  return parse_scene(toml::parse("[run]\nwarmup = 0\nsteps = 100\nsample_every = 10\n[box]\nlx = 4\nly = 4\nlz = 4\n"));
+  return load_scene("", {}, "[run]\nwarmup = 0\nsteps = 100\nsample_every = 10\n[box]\nlx = 4\nly = 4\nlz = 4\n");
 }
 
 std::string failure_of(FailingPipeline p) {

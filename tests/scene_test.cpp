@@ -1,8 +1,8 @@
 // Scene validation: every bad input is rejected with a message naming the key, the value and
 // what is allowed.
 #include <gtest/gtest.h>
+#include <cmath>
 #include "src/scene/scene.hpp"
-#include "src/scene/toml_reader.hpp"
 
 using namespace mpcflow;
 
@@ -23,10 +23,8 @@ radius = 8
 
 // Parses the base scene with one override and returns the error message ("" if valid).
 std::string error_of(const std::string& assignment) {
-  toml::table t = toml::parse(base);
   try {
-    if (!assignment.empty()) apply_override(t, assignment);
-    parse_scene(t);
+    load_scene("", assignment.empty() ? std::vector<std::string>{} : std::vector<std::string>{assignment}, base);
   } catch (const SceneError& e) {
     return e.what();
   }
@@ -42,8 +40,7 @@ void expect_error(const std::string& assignment, const std::vector<std::string>&
 
 TEST(Scene, BaseIsValid) {
   EXPECT_EQ(error_of(""), "");
-  toml::table t = toml::parse(base);
-  const Scene s = parse_scene(t);
+  const Scene s = load_scene("", {}, base);
   EXPECT_EQ(s.n_particles(), std::llround(10 * M_PI * 64 * 10));
 }
 
@@ -57,9 +54,6 @@ TEST(Scene, RejectsBadChoice) { expect_error("wall.type=\"sphere\"", {"wall.type
 TEST(Scene, RejectsNonIntegerSteps) { expect_error("run.steps=1.5", {"run.steps", "1.5", "integer"}); }
 TEST(Scene, RejectsBadPrecision) { expect_error("run.precision=\"half\"", {"run.precision", "half", "\"float\""}); }
 TEST(Scene, OverrideParsesBareWordsAsStrings) {
-  toml::table t = toml::parse(base);
-  apply_override(t, "wall.type=slit");
-  apply_override(t, "wall.width=12");
-  EXPECT_EQ(parse_scene(t).wall.type, "slit");
-  EXPECT_THROW(apply_override(t, "novalue"), SceneError);
+  EXPECT_EQ(load_scene("", {"wall.type=slit", "wall.width=12"}, base).wall.type, "slit");
+  EXPECT_THROW(load_scene("", {"novalue"}, base), SceneError);
 }

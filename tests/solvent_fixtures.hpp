@@ -13,8 +13,8 @@ template <class R, class E> struct Config {
   using Real = R;
   using Exec = E;
 };
-using Backends = ::testing::Types<Config<double, Kokkos::Serial>, Config<double, Kokkos::OpenMP>,
-                                  Config<float, Kokkos::Serial>, Config<float, Kokkos::OpenMP>>;
+using Backends = ::testing::Types<Config<double, Kokkos::Serial>, Config<double, Kokkos::DefaultExecutionSpace>,
+                                  Config<float, Kokkos::Serial>, Config<float, Kokkos::DefaultExecutionSpace>>;
 
 // Cylinder of radius 5 in an 12 x 12 x 10 box; slit of width 8 in 10 x 10 x 10.
 template <class Real> reference::BoxSpec<Real> cylinder_box() { return {12, 12, 10, Real(1)}; }

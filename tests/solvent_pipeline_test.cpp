@@ -8,7 +8,7 @@ using namespace mpcflow;
 
 namespace {
 Scene small_scene(const std::string& wall, const std::string& precision) {
-  toml::table t = toml::parse(R"(
+  const std::string t = (R"(
 [run]
 seed = 77
 reorder_every = 7
@@ -24,9 +24,7 @@ gravity = 0.05
 radius = 5
 width = 9
 )");
-  t["wall"].as_table()->insert_or_assign("type", wall);
-  t["run"].as_table()->insert_or_assign("precision", precision);
-  return parse_scene(t);
+  return load_scene("", {"wall.type=" + wall, "run.precision=" + precision}, t);
 }
 }  // namespace
 

@@ -11,7 +11,7 @@
 #include "src/io/run_output.hpp"
 #include "src/pipeline/openmp_defaults.hpp"
 #include "src/pipeline/run.hpp"
-#include "src/scene/toml_reader.hpp"
+#include "src/scene/scene.hpp"
 
 namespace {
 void print_progress(int64_t step, int64_t total, double rate) {

@@ -54,9 +54,7 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
 
 void write_run_directory(const std::string& dir, const Scene& s, const RunResult& r) {
   std::filesystem::create_directories(dir);
-  std::ostringstream toml;
-  toml << s.table << "\n";
-  write_file_atomic(dir + "/scene.toml", toml.str());
+  write_file_atomic(dir + "/scene.toml", s.toml + "\n");
 
   std::ostringstream ts;
   ts << "step,time,temperature,px,py,pz,mean_vz\n" << std::setprecision(10);

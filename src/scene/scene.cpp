@@ -32,7 +32,9 @@ int64_t Scene::n_particles() const {
 Scene parse_scene(const toml::table& table) {
   TomlReader in(table);
   Scene s;
-  s.table = table;
+  std::ostringstream text;
+  text << table;
+  s.toml = text.str();
   auto& r = s.run;
   r.name = in.text("run.name", r.name);
   r.seed = uint64_t(in.integer("run.seed", 1, 0, int64_t(1) << 62));

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
-#include <toml++/toml.h>
+#include <stdexcept>
 #include "src/scene/membrane_section.hpp"
 
 namespace mpcflow {
@@ -44,6 +44,10 @@ struct OutputSection {
   double profile_bin = 0.5;  // width of the profile bins
 };
 
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 struct Scene {
   RunSection run;
   BoxSection box;
@@ -52,14 +56,12 @@ struct Scene {
   OutputSection output;
   MembraneSection membrane;
   bool solvent_enabled = true;  // false for a membrane scene without a [solvent] section
-  toml::table table;  // the scene as run (file + overrides), copied into the run directory
+  std::string toml;  // the scene as run (file + overrides) as TOML text, copied into the run directory
 
   bool flow() const { return wall.type != "none"; }
   double fluid_volume() const;
   int64_t n_particles() const;
 };
 
-// Parses and validates; throws SceneError naming the key, value and what is allowed.
-Scene parse_scene(const toml::table& table);
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text);
 }  // namespace mpcflow

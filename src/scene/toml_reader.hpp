@@ -8,11 +8,9 @@
 #include <string>
 #include <vector>
 #include <toml++/toml.h>
+#include "src/scene/scene.hpp"
 
 namespace mpcflow {
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // Closed or open interval for a numeric key; `what` describes it for error messages.
 struct Range {
@@ -49,4 +47,7 @@ class TomlReader {
 // Applies a "section.key=value" override; the value is parsed as a TOML value (numbers,
 // booleans, quoted or bare strings).
 void apply_override(toml::table& root, const std::string& assignment);
+
+// Parses and validates; throws SceneError naming the key, value and what is allowed.
+Scene parse_scene(const toml::table& table);
 }  // namespace mpcflow
