@@ -87,7 +87,7 @@ Scene parse_scene(const toml::table& table) {
   s.solvent_enabled = !s.membrane.enabled || in.has_section("solvent");
   if (s.membrane.enabled && (s.solvent_enabled || s.flow()))
     throw SceneError("scene: a [membrane] runs standalone for now (no [solvent] section, wall.type = \"none\"); "
-                     "membrane-solvent coupling is not implemented yet");
+                     "coupling a membrane to the solvent is not available in this version");
   in.reject_unknown_keys();
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
