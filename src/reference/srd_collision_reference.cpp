@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include "src/reference/random_reference.hpp"
-#include "src/reference/solvent_reference.hpp"
+#include "src/reference/wall_reference.hpp"
 
 namespace mpcflow::reference {
 namespace {
@@ -36,29 +36,6 @@ double gamma_draw(double shape, RandomStream& rng) {
   }
 }
 
-template <class Real>
-bool cell_is_cut(const WallSpec<Real>& w, const std::array<double, 3>& lo, double a) {
-  if (w.kind == WallKind::slit)
-    return (lo[1] < w.y_lo && lo[1] + a > w.y_lo) || (lo[1] < w.y_hi && lo[1] + a > w.y_hi);
-  if (w.kind != WallKind::cylinder) return false;
-  // nearest and farthest points of the cell's xy square from the axis
-  double near2 = 0, far2 = 0;
-  const double centre[2] = {w.cx, w.cy};
-  for (int d = 0; d < 2; ++d) {
-    const double lo_d = lo[d] - centre[d], hi_d = lo_d + a;
-    const double nearest = lo_d > 0 ? lo_d : (hi_d < 0 ? hi_d : 0.0);
-    const double farthest = std::max(std::fabs(lo_d), std::fabs(hi_d));
-    near2 += nearest * nearest;
-    far2 += farthest * farthest;
-  }
-  const double R2 = double(w.radius) * w.radius;
-  return near2 < R2 && far2 > R2;
-}
-
-template <class Real> double wall_distance(const WallSpec<Real>& w, const std::array<Real, 3>& r) {
-  if (w.kind == WallKind::slit) return std::min(r[1] - w.y_lo, w.y_hi - r[1]);
-  return w.radius - std::sqrt((r[0] - w.cx) * (r[0] - w.cx) + (r[1] - w.cy) * (r[1] - w.cy));
-}
 }  // namespace
 
 template <class Real>
@@ -78,11 +55,11 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
     const int ix = int(c) % box.nx, iy = (int(c) / box.nx) % box.ny, iz = int(c) / (box.nx * box.ny);
     const std::array<double, 3> lo{ix * double(box.a) + shift[0], iy * double(box.a) + shift[1],
                                    iz * double(box.a) + shift[2]};
-    if (wall.kind != WallKind::none && n < spec.fill && cell_is_cut(wall, lo, box.a)) {
+    if (wall.kind != WallKind::none && n < spec.fill && wall_cuts_cell(wall, lo, double(box.a))) {
       int resting = spec.fill - n;
       if (spec.mirror) {
         std::vector<std::pair<Real, int>> by_depth;
-        for (int i : list) by_depth.push_back({Real(wall_distance(wall, p.r[i])), i});
+        for (int i : list) by_depth.push_back({Real(wall_depth(wall, p.r[i])), i});
         std::sort(by_depth.begin(), by_depth.end());
         const int images = std::min(n, spec.fill - n);
         for (int k = 0; k < images; ++k)
