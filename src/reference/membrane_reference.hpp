@@ -57,4 +57,7 @@ void kick_drift_reference(std::vector<Vec>& x, std::vector<Vec>& v, const std::v
 // (l_min, l_max); x.size() if none.
 int stability_check_reference(const RefMesh& m, const std::vector<Vec>& v, const std::vector<Vec>& f, double dt,
                               double max_step, double l_min, double l_max);
+// For each vertex, the other vertices in its own and the 26 neighbouring cells of size h, in
+// increasing index (the candidates of the excluded-volume search, kernels/membrane/vertex_cells.hpp).
+std::vector<std::vector<int>> vertex_cell_neighbours_reference(const std::vector<std::array<double, 3>>& x, double h);
 }  // namespace mpcflow::reference
