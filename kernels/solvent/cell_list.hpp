@@ -71,6 +71,9 @@ template <class Exec> int default_chunks() {
   return Exec().concurrency();
 }
 
+// First particle of chunk k of C: contiguous, near-equal chunks in particle order.
+KOKKOS_INLINE_FUNCTION int chunk_begin(int n, int k, int C) { return int(int64_t(n) * k / C); }
+
 template <class Exec> void scan_counts(const Exec& exec, CellList<Exec>& cl) {
   const int nc = cl.n_cells(), C = int(cl.counts.extent(0));
   auto counts = cl.counts;
@@ -102,7 +105,7 @@ void build_cell_list_chunked(const Exec& exec, const Vec3View<Real, Exec>& x, Ve
       MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C),
       KOKKOS_LAMBDA(const int k) {
         for (int c = 0; c < nc; ++c) counts(k, c) = 0;
-        const int i0 = int(int64_t(n) * k / C), i1 = int(int64_t(n) * (k + 1) / C);
+        const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
         for (int i = i0; i < i1; ++i) {
           const int c = cell_of(load3(x, i), s, g);
           cell(i) = c;
@@ -113,7 +116,7 @@ void build_cell_list_chunked(const Exec& exec, const Vec3View<Real, Exec>& x, Ve
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_scatter"), Kokkos::RangePolicy<Exec>(exec, 0, C),
       KOKKOS_LAMBDA(const int k) {
-        const int i0 = int(int64_t(n) * k / C), i1 = int(int64_t(n) * (k + 1) / C);
+        const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
         for (int i = i0; i < i1; ++i) members(counts(k, cell(i))++) = i;
       });
 }
