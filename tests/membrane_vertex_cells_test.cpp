@@ -9,6 +9,16 @@
 
 using namespace mpcflow;
 
+namespace {
+// Collects the visited vertices. A functor with a KOKKOS_INLINE_FUNCTION operator (not a host
+// lambda): for_each_nearby is host-device code, and nvcc rejects host calls from it.
+struct Collect {
+  Kokkos::View<int*, Kokkos::HostSpace> out;
+  Kokkos::View<int, Kokkos::HostSpace> count;
+  KOKKOS_INLINE_FUNCTION void operator()(int j) const { out(count()++) = j; }
+};
+}  // namespace
+
 template <class R> class MembraneVertexCells : public ::testing::Test {};
 using Precisions = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(MembraneVertexCells, Precisions);
@@ -31,9 +41,11 @@ TYPED_TEST(MembraneVertexCells, NeighboursMatchBruteForce) {
     membrane::VertexCells<Real, Space> cells;
     membrane::build_vertex_cells(Space(), cells, x, h);
     const auto ref = reference::vertex_cell_neighbours_reference(xr, double(h));
+    const Collect collect{Kokkos::View<int*, Kokkos::HostSpace>("visited", n), Kokkos::View<int, Kokkos::HostSpace>("count")};
     for (int i = 0; i < n; ++i) {
-      std::vector<int> got;
-      membrane::for_each_nearby(cells, x, load3(x, i), i, [&](int j) { got.push_back(j); });
+      collect.count() = 0;
+      membrane::for_each_nearby(cells, x, load3(x, i), i, collect);
+      std::vector<int> got(collect.out.data(), collect.out.data() + collect.count());
       std::sort(got.begin(), got.end());
       ASSERT_EQ(got, ref[i]) << "vertex " << i << ", extent " << extent;
     }
