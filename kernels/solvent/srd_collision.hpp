@@ -109,8 +109,12 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
           const int nv = p.n_fill - n;
           Vec3<Real> pv{0, 0, 0};
           int nm = 0;
-          if (p.mirror) {
-            // the min(n, M - n) members nearest the wall, in order of depth (ties by index)
+          if (p.mirror && nv >= n) {
+            // every member is mirrored: their images sum to -sum, no depths needed
+            pv = -sum;
+            nm = n;
+          } else if (p.mirror) {
+            // the M - n < n members nearest the wall, in order of depth (ties by index)
             Real last_d = Real(-1);
             int last_i = -1;
             for (; nm < nv && nm < n; ++nm) {
