@@ -27,6 +27,7 @@ template <class Real> struct Capillary {
   solvent::StreamParams<Real> sp;
   solvent::CollisionParams<Real> cp;
   Vec3<Real> shift{0, 0, 0};
+  Kokkos::View<int, Exec::memory_space> escaped{"escaped"};
 
   explicit Capillary(int lz)
       : grid{18, 18, lz, Real(1)},
@@ -44,7 +45,7 @@ template <class Real> struct Capillary {
     solvent::build_cell_list(Exec(), s.x, shift, grid, s.cells);
   }
   void step(uint32_t k) {
-    solvent::stream(Exec(), s.x, s.v, wall, sp);
+    solvent::stream(Exec(), s.x, s.v, wall, sp, escaped);
     sort(k);
     cp.step = k;
     solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), s.x, s.v, s.cells, shift, grid, wall, cp);
@@ -65,7 +66,15 @@ template <class F> void timed_loop(benchmark::State& state, int64_t items_per_it
 
 template <class Real> void BM_Stream(benchmark::State& state, int lz) {
   Capillary<Real> c(lz);
-  timed_loop(state, c.s.size(), [&] { solvent::stream(Exec(), c.s.x, c.s.v, c.wall, c.sp); });
+  timed_loop(state, c.s.size(), [&] { solvent::stream(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped); });
+}
+// The step's form of the stream: fused with the sort's count pass (scan and scatter not included).
+template <class Real> void BM_StreamCount(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  uint32_t k = 4;
+  timed_loop(state, c.s.size(), [&] {
+    solvent::stream_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, solvent::grid_shift<Real>(1u, k++, Real(1)), c.grid, c.s.cells);
+  });
 }
 template <class Real> void BM_CellSort(benchmark::State& state, int lz) {
   Capillary<Real> c(lz);
@@ -116,7 +125,8 @@ radius = 8
 // Registered by hand so that names are exactly <Kernel>/cylinder/<precision>/<particles>.
 template <class Real> void register_all(const char* precision) {
   const std::pair<const char*, void (*)(benchmark::State&, int)> kernels[] = {
-      {"Stream", BM_Stream<Real>},          {"CellSort", BM_CellSort<Real>},
+      {"Stream", BM_Stream<Real>},          {"StreamCount", BM_StreamCount<Real>},
+      {"CellSort", BM_CellSort<Real>},
       {"Collision", BM_Collision<Real>},    {"Reorder", BM_Reorder<Real>},
       {"CellTemperature", BM_CellTemperature<Real>}, {"FlowProfile", BM_FlowProfile<Real>},
       {"SolventStep", [](benchmark::State& st, int lz) { BM_SolventStep<Real>(st, lz); }}};

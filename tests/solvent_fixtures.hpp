@@ -4,6 +4,7 @@
 #include <random>
 #include <Kokkos_Core.hpp>
 #include "kernels/common/types.hpp"
+#include "kernels/solvent/stream.hpp"
 #include "kernels/walls/cylinder_wall.hpp"
 #include "kernels/walls/slit_wall.hpp"
 #include "src/reference/solvent_reference.hpp"
@@ -78,4 +79,14 @@ std::vector<std::array<typename View::non_const_value_type, 3>> from_view(const 
 
 template <class Real> std::array<Real, 3> arr(Vec3<Real> a) { return {a.x, a.y, a.z}; }
 template <class Real> Grid<Real> grid_of(const reference::BoxSpec<Real>& b) { return {b.nx, b.ny, b.nz, b.a}; }
+// One streaming step; returns how many particles ended outside the wall.
+template <class Exec, class Real, class Wall>
+int stream_escapes(const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const Wall& wall,
+                   const solvent::StreamParams<Real>& sp) {
+  Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+  solvent::stream(Exec(), x, v, wall, sp, escaped);
+  int out = 0;
+  Kokkos::deep_copy(out, escaped);
+  return out;
+}
 }  // namespace mpcflow::testing

@@ -65,8 +65,8 @@ TYPED_TEST(SolventInvariants, NoParticleLeavesCylinderOrSlit) {
     auto v = to_view<Real, Exec>(p.v, "v");
     const solvent::StreamParams<Real> sp{Real(0.7), Real(0.5), box.a * box.nx, box.a * box.ny, box.a * box.nz};
     for (int step = 0; step < 20; ++step) {
-      const int out = geometry == 0 ? solvent::stream(Exec(), x, v, cylinder_wall<Real>(), sp)
-                                    : solvent::stream(Exec(), x, v, slit_wall<Real>(), sp);
+      const int out = geometry == 0 ? stream_escapes<Exec>(x, v, cylinder_wall<Real>(), sp)
+                                    : stream_escapes<Exec>(x, v, slit_wall<Real>(), sp);
       ASSERT_EQ(out, 0) << "step " << step;
     }
     const auto r = from_view(x);
@@ -109,7 +109,7 @@ TEST(PhysicsSolventEquilibrium, VelocitiesRelaxToMaxwellBoltzmann) {
   const solvent::StreamParams<Real> sp{0.1, 0.0, 14.0, 14.0, 10.0};
   const double alpha = 130 * M_PI / 180;
   for (uint32_t step = 0; step < 50; ++step) {
-    solvent::stream(Exec(), x, v, walls::NoWall<Real>{}, sp);
+    ASSERT_EQ(stream_escapes<Exec>(x, v, walls::NoWall<Real>{}, sp), 0);
     const auto s = solvent::grid_shift<Real>(8u, step, 1.0);
     solvent::build_cell_list(Exec(), x, s, g, cl);
     const solvent::CollisionParams<Real> cp{std::cos(alpha), std::sin(alpha), 1.0, 0, false, 8u, step};

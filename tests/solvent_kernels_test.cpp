@@ -25,7 +25,7 @@ void check_stream(const reference::BoxSpec<Real>& box, const reference::WallSpec
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
   const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
-  const int bad = solvent::stream(Exec(), x, v, wall, sp);
+  const int bad = stream_escapes<Exec>(x, v, wall, sp);
   const int bad_ref = reference::stream_reference(p, spec, box, h, g);
   EXPECT_EQ(bad, 0);
   EXPECT_EQ(bad_ref, 0);
@@ -56,6 +56,22 @@ TYPED_TEST(SolventKernels, StreamPeriodicMatchesReference) {
                                                walls::NoWall<Real>{}, Real(0.5), Real(0.3));
 }
 
+namespace {
+// A cell list equal to the reference's: same cell per particle, same members in the same order.
+template <class Exec>
+void expect_same_cell_list(const solvent::CellList<Exec>& cl, const std::vector<int>& cell_ref,
+                           const std::vector<std::vector<int>>& members_ref, int chunks) {
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.offset);
+  auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.members);
+  for (size_t i = 0; i < cell_ref.size(); ++i) ASSERT_EQ(cell(i), cell_ref[i]) << "chunks " << chunks;
+  for (size_t c = 0; c < members_ref.size(); ++c) {
+    ASSERT_EQ(off(c + 1) - off(c), int(members_ref[c].size())) << "cell " << c << " chunks " << chunks;
+    for (int j = off(c); j < off(c + 1); ++j) ASSERT_EQ(mem(j), members_ref[c][j - off(c)]);
+  }
+}
+}  // namespace
+
 // The cell lists must agree exactly: same cells, same members in the same (index) order, for
 // the chunked path at several chunk counts and the atomic path.
 TYPED_TEST(SolventKernels, CellListMatchesReference) {
@@ -74,14 +90,44 @@ TYPED_TEST(SolventKernels, CellListMatchesReference) {
   for (int chunks : {0, 1, 2, 3, 7}) {
     solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), chunks);
     solvent::build_cell_list(Exec(), x, s, g, cl);
-    auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
-    auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.offset);
-    auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.members);
-    for (size_t i = 0; i < p.r.size(); ++i) ASSERT_EQ(cell(i), cell_ref[i]) << "chunks " << chunks;
-    for (int c = 0; c < g.n_cells(); ++c) {
-      ASSERT_EQ(off(c + 1) - off(c), int(members_ref[c].size())) << "cell " << c << " chunks " << chunks;
-      for (int j = off(c); j < off(c + 1); ++j) ASSERT_EQ(mem(j), members_ref[c][j - off(c)]);
-    }
+    expect_same_cell_list(cl, cell_ref, members_ref, chunks);
+  }
+}
+
+// The fused stream + count pass: positions and velocities as the stream reference gives them
+// (to the stream's round-off), and, after finish_cell_list, exactly the cell list the reference
+// builds from the streamed positions, on the chunked and the atomic path.
+TYPED_TEST(SolventKernels, StreamAndCountMatchesReference) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(8u, 3u, box.a);
+  const solvent::StreamParams<Real> sp{Real(0.5), Real(0.3), box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  for (int chunks : {0, 1, 2, 3}) {
+    auto p = random_particles<Real>(15000, box, cylinder_spec<Real>(), 19u, 3.0);
+    auto x = to_view<Real, Exec>(p.r, "x");
+    auto v = to_view<Real, Exec>(p.v, "v");
+    solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), chunks);
+    Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+    solvent::stream_and_count(Exec(), x, v, cylinder_wall<Real>(), sp, escaped, s, g, cl);
+    solvent::finish_cell_list(Exec(), cl);
+    int out = -1;
+    Kokkos::deep_copy(out, escaped);
+    EXPECT_EQ(out, 0);
+    EXPECT_EQ(reference::stream_reference(p, cylinder_spec<Real>(), box, sp.h, sp.g), 0);
+    auto streamed = p;
+    streamed.r = from_view(x);
+    streamed.v = from_view(v);
+    for (size_t i = 0; i < p.r.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        ASSERT_NEAR(streamed.r[i][d], p.r[i][d], stream_tol<Real>() * 10) << "particle " << i << " chunks " << chunks;
+        ASSERT_NEAR(streamed.v[i][d], p.v[i][d], stream_tol<Real>() * 10) << "particle " << i << " chunks " << chunks;
+      }
+    std::vector<int> cell_ref;
+    std::vector<std::vector<int>> members_ref;
+    reference::cell_list_reference(streamed, arr(s), box, cell_ref, members_ref);
+    expect_same_cell_list(cl, cell_ref, members_ref, chunks);
   }
 }
 

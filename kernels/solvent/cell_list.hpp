@@ -93,54 +93,66 @@ template <class Exec> void scan_counts(const Exec& exec, CellList<Exec>& cl) {
       });
 }
 
-template <class Real, class Exec>
-void build_cell_list_chunked(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real> s,
-                             const Grid<Real>& grid, CellList<Exec>& cl) {
-  const int n = int(x.extent(0)), C = cl.n_chunks, nc = cl.n_cells();
-  auto cell = cl.cell;
-  auto counts = cl.counts;
-  auto members = cl.members;
-  const Grid<Real> g = grid;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C),
-      KOKKOS_LAMBDA(const int k) {
-        for (int c = 0; c < nc; ++c) counts(k, c) = 0;
-        const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
-        for (int i = i0; i < i1; ++i) {
-          const int c = cell_of(load3(x, i), s, g);
-          cell(i) = c;
-          ++counts(k, c);
-        }
-      });
-  scan_counts(exec, cl);
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("solvent::cell_scatter"), Kokkos::RangePolicy<Exec>(exec, 0, C),
-      KOKKOS_LAMBDA(const int k) {
-        const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
-        for (int i = i0; i < i1; ++i) members(counts(k, cell(i))++) = i;
-      });
-}
+// Cell of a particle from its stored position: the count pass's operation when nothing else is
+// fused into it.
+template <class Real, class Exec> struct CellOfParticle {
+  Vec3View<Real, Exec> x;
+  Vec3<Real> s;
+  Grid<Real> g;
+  KOKKOS_INLINE_FUNCTION int operator()(const int i) const { return cell_of(load3(x, i), s, g); }
+};
 
-template <class Real, class Exec>
-void build_cell_list_atomic(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real> s,
-                            const Grid<Real>& grid, CellList<Exec>& cl) {
-  const int n = int(x.extent(0)), nc = cl.n_cells();
+// Count pass (step 2): op(i) returns the cell of particle i. It may first move the particle (the
+// stream fuses in here, so positions are read from memory once per step). Chunked: each chunk
+// zeroes and fills its own count row.
+template <class Exec, class Op> void count_cells(const Exec& exec, const int n, CellList<Exec>& cl, const Op& op) {
+  const int C = cl.n_chunks, nc = cl.n_cells();
   auto cell = cl.cell;
   auto counts = cl.counts;
-  auto members = cl.members;
-  auto offset = cl.offset;
-  const Grid<Real> g = grid;
+  if (C > 0) {
+    Kokkos::parallel_for(
+        MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C),
+        KOKKOS_LAMBDA(const int k) {
+          for (int c = 0; c < nc; ++c) counts(k, c) = 0;
+          const int i1 = chunk_begin(n, k + 1, C);
+          for (int i = chunk_begin(n, k, C); i < i1; ++i) {
+            const int c = op(i);
+            cell(i) = c;
+            ++counts(k, c);
+          }
+        });
+    return;
+  }
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_zero"), Kokkos::RangePolicy<Exec>(exec, 0, nc),
       KOKKOS_LAMBDA(const int c) { counts(0, c) = 0; });
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_count_atomic"), Kokkos::RangePolicy<Exec>(exec, 0, n),
       KOKKOS_LAMBDA(const int i) {
-        const int c = cell_of(load3(x, i), s, g);
+        const int c = op(i);
         cell(i) = c;
         Kokkos::atomic_increment(&counts(0, c));
       });
+}
+
+// Steps 3 and 4 after the count pass: scan, then scatter in particle order (chunked), or atomic
+// scatter and an insertion sort inside each cell (about M members) for the same order.
+template <class Exec> void finish_cell_list(const Exec& exec, CellList<Exec>& cl) {
+  const int n = int(cl.cell.extent(0)), C = cl.n_chunks, nc = cl.n_cells();
+  auto cell = cl.cell;
+  auto counts = cl.counts;
+  auto members = cl.members;
+  auto offset = cl.offset;
   scan_counts(exec, cl);
+  if (C > 0) {
+    Kokkos::parallel_for(
+        MPCFLOW_LABEL("solvent::cell_scatter"), Kokkos::RangePolicy<Exec>(exec, 0, C),
+        KOKKOS_LAMBDA(const int k) {
+          const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
+          for (int i = i0; i < i1; ++i) members(counts(k, cell(i))++) = i;
+        });
+    return;
+  }
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_scatter_atomic"), Kokkos::RangePolicy<Exec>(exec, 0, n),
       KOKKOS_LAMBDA(const int i) { members(Kokkos::atomic_fetch_add(&counts(0, cell(i)), 1)) = i; });
@@ -157,10 +169,10 @@ void build_cell_list_atomic(const Exec& exec, const Vec3View<Real, Exec>& x, Vec
 }
 
 template <class Real, class Exec>
-void build_cell_list(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real> s,
-                     const Grid<Real>& grid, CellList<Exec>& cl) {
-  if (cl.n_chunks > 0) build_cell_list_chunked(exec, x, s, grid, cl);
-  else build_cell_list_atomic(exec, x, s, grid, cl);
+void build_cell_list(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real> s, const Grid<Real>& grid,
+                     CellList<Exec>& cl) {
+  count_cells(exec, int(x.extent(0)), cl, CellOfParticle<Real, Exec>{x, s, grid});
+  finish_cell_list(exec, cl);
 }
 
 // Physical reordering: permute the SoA arrays into cell order (members), so the collision's

@@ -5,8 +5,10 @@
 // the crossing point, its velocity at contact reversed (no-slip bounce-back, Lamura et al.
 // 2001) and streamed for the rest of the step; repeated while it hits again.
 // Thread mapping: one thread per particle. Traffic: reads r, v (6 Real), writes r, v.
-// Returns the number of particles found outside the wall afterwards (must be 0).
+// Counts the particles found outside the wall afterwards (must be 0). In the step the stream
+// runs fused with the cell sort's count pass (stream_and_count).
 #include "kernels/common/types.hpp"
+#include "kernels/solvent/cell_list.hpp"
 #include "kernels/walls/no_wall.hpp"
 
 namespace mpcflow::solvent {
@@ -51,26 +53,54 @@ KOKKOS_INLINE_FUNCTION void stream_one(Vec3<Real>& r, Vec3<Real>& v, const Wall&
   }
 }
 
+// One particle's step: stream, wrap into the box, store. A particle found outside the wall
+// afterwards (beyond a round-off band of the working precision) increments `escaped`, a counter
+// in device memory that the caller reads when it synchronises anyway (rare: atomics are free).
+template <class Real, class Wall, class Exec> struct StreamParticle {
+  Vec3View<Real, Exec> x, v;
+  Wall wall;
+  StreamParams<Real> p;
+  Kokkos::View<int, typename Exec::memory_space> escaped;
+  Real band = sizeof(Real) == 4 ? Real(1e-5) : Real(1e-12);
+
+  KOKKOS_INLINE_FUNCTION Vec3<Real> operator()(const int i) const {
+    Vec3<Real> r = load3(x, i), u = load3(v, i);
+    stream_one(r, u, wall, p.h, p.g);
+    if (wall.escaped(r, band)) Kokkos::atomic_increment(&escaped());
+    r.x = math::wrap(r.x, p.Lx);
+    r.y = math::wrap(r.y, p.Ly);
+    r.z = math::wrap(r.z, p.Lz);
+    store3(x, i, r);
+    store3(v, i, u);
+    return r;
+  }
+};
+
+// The step's streaming fused with the count pass of the cell sort (cell_list.hpp, step 2): the
+// new position is binned while in registers, so the sort does not read x again.
+template <class Real, class Wall, class Exec> struct StreamAndBin {
+  StreamParticle<Real, Wall, Exec> move;
+  Vec3<Real> s;
+  Grid<Real> g;
+  KOKKOS_INLINE_FUNCTION int operator()(const int i) const { return cell_of(move(i), s, g); }
+};
+
+// Streams every particle; adds the number that escaped the wall to `escaped`.
 template <class Real, class Wall, class Exec>
-int stream(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v,
-           const Wall& wall, const StreamParams<Real>& p) {
-  const int n = int(x.extent(0));
-  const Real band = sizeof(Real) == 4 ? Real(1e-5) : Real(1e-12);
-  const StreamParams<Real> q = p;
-  int escaped = 0;
-  Kokkos::parallel_reduce(
-      MPCFLOW_LABEL("solvent::stream"), Kokkos::RangePolicy<Exec>(exec, 0, n),
-      KOKKOS_LAMBDA(const int i, int& bad) {
-        Vec3<Real> r = load3(x, i), u = load3(v, i);
-        stream_one(r, u, wall, q.h, q.g);
-        if (wall.escaped(r, band)) ++bad;
-        r.x = math::wrap(r.x, q.Lx);
-        r.y = math::wrap(r.y, q.Ly);
-        r.z = math::wrap(r.z, q.Lz);
-        store3(x, i, r);
-        store3(v, i, u);
-      },
-      escaped);
-  return escaped;
+void stream(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const Wall& wall,
+            const StreamParams<Real>& p, const Kokkos::View<int, typename Exec::memory_space>& escaped) {
+  const StreamParticle<Real, Wall, Exec> move{x, v, wall, p, escaped};
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("solvent::stream"), Kokkos::RangePolicy<Exec>(exec, 0, int(x.extent(0))),
+      KOKKOS_LAMBDA(const int i) { move(i); });
+}
+
+// The same, and the count pass for the grid shifted by s; the caller finishes the cell list
+// with finish_cell_list.
+template <class Real, class Wall, class Exec>
+void stream_and_count(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v,
+                      const Wall& wall, const StreamParams<Real>& p, const Kokkos::View<int, typename Exec::memory_space>& escaped,
+                      Vec3<Real> s, const Grid<Real>& grid, CellList<Exec>& cl) {
+  count_cells(exec, int(x.extent(0)), cl, StreamAndBin<Real, Wall, Exec>{{x, v, wall, p, escaped}, s, grid});
 }
 }  // namespace mpcflow::solvent

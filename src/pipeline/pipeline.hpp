@@ -18,7 +18,8 @@ struct InstabilityError : std::runtime_error {
 
 struct StageTime {
   std::string name;
-  double seconds = 0;
+  double seconds = 0;  // total over all calls (estimated from a subset where timing is sampled)
+  int64_t calls = 0;
 };
 
 // Shape and bending energy of one membrane at one sampling step.
@@ -42,6 +43,9 @@ class Pipeline {
   virtual ~Pipeline() = default;
   virtual void advance(uint32_t step) = 0;  // one MPC step
   virtual Sample sample() = 0;              // observables of the current state
+  // Checks a pipeline defers to synchronisation points (on devices: particles through the wall);
+  // throws InstabilityError. The run loop calls it after the last step.
+  virtual void check_state(int64_t /*step*/) {}
   virtual int n_particles() const = 0;
   virtual const std::vector<StageTime>& stage_times() const = 0;
   virtual std::vector<double> positions_and_velocities() const = 0;  // host copy, for tests

@@ -96,6 +96,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
       progress(step + 1, total, (step + 1) / last_report);
     }
   }
+  pipe.check_state(total - 1);
   res.wall_time_s = timer.seconds();
   res.steps = total;
   res.particle_steps_per_s = double(res.n_particles) * total / res.wall_time_s;

@@ -1,6 +1,6 @@
 #pragma once
-// The solvent pipeline: stream (+ gravity, + wall bounce-back) -> grid shift and counting sort
-// -> SRD collision (+ virtual particles, + thermostat) -> every n steps the reordering.
+// The solvent pipeline: grid shift -> stream (+ gravity, + wall bounce-back) fused with the
+// sort's count pass -> scan and scatter of the counting sort -> SRD collision (+ virtual particles, + thermostat) -> every n steps the reordering.
 // Wall type and thermostat are template parameters: a scene without them pays for neither.
 #include <Kokkos_Timer.hpp>
 #include "kernels/observables/cell_temperature.hpp"
@@ -23,7 +23,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
         reorder_every_(s.run.reorder_every),
         profile_geom_(profile),
         profile_bins_("mpcflow::profile_bins", n_bins),
-        times_{{"stream"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}} {
+        times_{{"stream_count"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}},
+        timed_seconds_(times_.size(), 0.0) {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
     const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
     collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,
@@ -35,24 +36,29 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
 
   void advance(uint32_t step) override {
     const Exec exec;
-    timed(0, [&] {
-      const int out = solvent::stream(exec, state_.x, state_.v, wall_, stream_);
-      if (out > 0)
-        throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(out) +
-                               " solvent particles ended outside the wall after streaming (bounce-back failed: "
-                               "check solvent.dt and the velocities)");
-    });
     shift_ = solvent::grid_shift<Real>(collide_.seed, step, grid_.a);
-    timed(1, [&] { solvent::build_cell_list(exec, state_.x, shift_, grid_, state_.cells); });
+    stage(0, [&] { solvent::stream_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, shift_, grid_, state_.cells); });
+    stage(1, [&] { solvent::finish_cell_list(exec, state_.cells); });
     collide_.step = step;
-    timed(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
+    stage(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
-      timed(3, [&] { state_.reorder(exec); });
+      stage(3, [&] { state_.reorder(exec); });
+    if (step % check_every == 0) check_state(step);
+  }
+
+  void check_state(int64_t step) override {
+    int out = 0;
+    Kokkos::deep_copy(out, escaped_);
+    if (out > 0)
+      throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(out) + " solvent particles ended outside the wall " +
+                             (check_every > 1 ? "in the steps since step " + std::to_string(last_checked_) + " " : "") +
+                             "(bounce-back failed: check solvent.dt and the velocities)");
+    last_checked_ = step;
   }
 
   Sample sample() override {
     Sample out;
-    timed(4, [&] {
+    stage(4, [&] {
       const Exec exec;
       const auto t = observables::cell_temperature(exec, state_.v, state_.cells);
       Kokkos::deep_copy(profile_bins_, 0.0);
@@ -73,11 +79,22 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   std::vector<double> positions_and_velocities() const override { return host_snapshot(state_.x, state_.v); }
 
  private:
-  template <class F> void timed(int k, F&& f) {
+  // Stage timing needs a fence after the stage, the escape check a copy from device memory. Both
+  // are free on host backends (an OpenMP region ends joined), so there they happen every step; on
+  // a device they would serialise the launches, so there every stage is timed on every
+  // check_every-th call (its total scaled by calls / timed calls) and the escapes are checked
+  // every check_every steps and by the run loop at the end.
+  static constexpr int check_every =
+      Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible ? 1 : 16;
+
+  template <class F> void stage(int k, F&& f) {
+    StageTime& st = times_[k];
+    if (st.calls++ % check_every != 0) { f(); return; }
     Kokkos::Timer t;
     f();
     Kokkos::fence();
-    times_[k].seconds += t.seconds();
+    timed_seconds_[k] += t.seconds();
+    st.seconds = timed_seconds_[k] * double(st.calls) / double((st.calls + check_every - 1) / check_every);
   }
 
   Wall wall_;
@@ -90,5 +107,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   observables::ProfileGeometry<Real> profile_geom_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, typename Exec::memory_space> profile_bins_;
   std::vector<StageTime> times_;
+  std::vector<double> timed_seconds_;  // measured time of the timed calls, per stage
+  Kokkos::View<int, typename Exec::memory_space> escaped_{"mpcflow::escaped"};
+  int64_t last_checked_ = 0;
 };
 }  // namespace mpcflow
