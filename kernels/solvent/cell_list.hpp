@@ -99,7 +99,7 @@ template <class Real, class Exec> struct CellOfParticle {
   Vec3View<Real, Exec> x;
   Vec3<Real> s;
   Grid<Real> g;
-  KOKKOS_INLINE_FUNCTION int operator()(const int i) const { return cell_of(load3(x, i), s, g); }
+  KOKKOS_FORCEINLINE_FUNCTION int operator()(const int i) const { return cell_of(load3(x, i), s, g); }
 };
 
 // Count pass (step 2): op(i) returns the cell of particle i. It may first move the particle (the

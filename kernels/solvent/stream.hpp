@@ -63,7 +63,7 @@ template <class Real, class Wall, class Exec> struct StreamParticle {
   Kokkos::View<int, typename Exec::memory_space> escaped;
   Real band = sizeof(Real) == 4 ? Real(1e-5) : Real(1e-12);
 
-  KOKKOS_INLINE_FUNCTION Vec3<Real> operator()(const int i) const {
+  KOKKOS_FORCEINLINE_FUNCTION Vec3<Real> operator()(const int i) const {
     Vec3<Real> r = load3(x, i), u = load3(v, i);
     stream_one(r, u, wall, p.h, p.g);
     if (wall.escaped(r, band)) Kokkos::atomic_increment(&escaped());
@@ -82,7 +82,7 @@ template <class Real, class Wall, class Exec> struct StreamAndBin {
   StreamParticle<Real, Wall, Exec> move;
   Vec3<Real> s;
   Grid<Real> g;
-  KOKKOS_INLINE_FUNCTION int operator()(const int i) const { return cell_of(move(i), s, g); }
+  KOKKOS_FORCEINLINE_FUNCTION int operator()(const int i) const { return cell_of(move(i), s, g); }
 };
 
 // Streams every particle; adds the number that escaped the wall to `escaped`.
