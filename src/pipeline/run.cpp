@@ -114,6 +114,9 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
 
   const bool cyl = scene.wall.type == "cylinder";
   const FitGeometry geom{cyl ? 4.0 : 2.0, cyl ? scene.wall.radius : scene.wall.width / 2, scene.box.ly / 2, cyl};
+  // The bulk fit leaves out the layer of cells the wall cuts (q > q_wall - a), where the virtual
+  // particles act and the density and velocity deviate locally (docs/physics.md §3).
+  const double q_fit = geom.q_wall - scene.box.cell;
   const double rho_g = scene.solvent.density * scene.solvent.gravity / std::pow(scene.box.cell, 3);
   res.mean_velocity_theory = cyl ? rho_g * std::pow(geom.q_wall, 2) / (8 * th.eta)
                                  : rho_g * std::pow(2 * geom.q_wall, 2) / (12 * th.eta);
@@ -121,7 +124,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
   std::vector<double> eta_b, slip_b, centre_b;
   for (const auto& acc : block_profile) {
     if (acc.empty()) continue;
-    const auto f = analysis::fit_poiseuille(to_fit_bins(acc, dq, geom), rho_g, geom.factor, geom.q_wall, geom.q_wall);
+    const auto f = analysis::fit_poiseuille(to_fit_bins(acc, dq, geom), rho_g, geom.factor, geom.q_wall, q_fit);
     eta_b.push_back(f.eta);
     slip_b.push_back(f.slip);
     centre_b.push_back(f.centre);
@@ -130,7 +133,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
       all[k][1] += acc[k][1];
     }
   }
-  const auto fit = analysis::fit_poiseuille(to_fit_bins(all, dq, geom), rho_g, geom.factor, geom.q_wall, geom.q_wall);
+  const auto fit = analysis::fit_poiseuille(to_fit_bins(all, dq, geom), rho_g, geom.factor, geom.q_wall, q_fit);
   res.viscosity = {fit.eta, analysis::mean_and_error(eta_b).error};
   res.slip_velocity = {fit.slip, analysis::mean_and_error(slip_b).error};
   res.centre_velocity = {fit.centre, analysis::mean_and_error(centre_b).error};
