@@ -43,6 +43,10 @@ def main(run_dir):
         ax[0].errorbar(p[q], p["vz"], yerr=p["vz_error"], fmt="o", ms=3, label="simulation")
         ax[0].plot(p[q], p["vz_theory"], "k-", lw=1, label="Poiseuille, SRD theory $\\eta$")
         eta = summary["viscosity"]
+        if q == "r" and "fit_q_max" in eta:  # the wall layer the viscosity fit leaves out
+            for a in ax:
+                a.axvspan(eta["fit_q_max"], max(p[q]) + (p[q][1] - p[q][0]) / 2, color="0.85", zorder=0,
+                          label="wall layer, not fitted" if a is ax[0] else None)
         ax[0].set_title(f"$\\eta$ = {eta['value']:.3f} $\\pm$ {eta['error']:.3f} (theory {eta['theory']:.3f}), "
                         f"slip {summary['slip_fraction']:.1%}", fontsize=10)
         ax[0].set_ylabel("$v_z$")

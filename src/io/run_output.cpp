@@ -40,6 +40,7 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     j["viscosity"] = est(r.viscosity);
     j["viscosity"]["theory"] = r.eta_theory;
     j["viscosity"]["relative_error"] = r.viscosity.value / r.eta_theory - 1.0;
+    j["viscosity"]["fit_q_max"] = r.fit_q_max;
     j["mean_velocity"] = est(r.mean_velocity);
     j["mean_velocity"]["theory"] = r.mean_velocity_theory;
     j["slip_velocity"] = est(r.slip_velocity);

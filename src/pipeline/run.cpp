@@ -117,6 +117,7 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
   // The bulk fit leaves out the layer of cells the wall cuts (q > q_wall - a), where the virtual
   // particles act and the density and velocity deviate locally (docs/physics.md §3).
   const double q_fit = geom.q_wall - scene.box.cell;
+  res.fit_q_max = q_fit;
   const double rho_g = scene.solvent.density * scene.solvent.gravity / std::pow(scene.box.cell, 3);
   res.mean_velocity_theory = cyl ? rho_g * std::pow(geom.q_wall, 2) / (8 * th.eta)
                                  : rho_g * std::pow(2 * geom.q_wall, 2) / (12 * th.eta);

@@ -30,8 +30,9 @@ struct RunResult {
   analysis::Estimate temperature, viscosity, mean_velocity, slip_velocity, centre_velocity;
   double eta_theory = 0;
   double eta_kin_theory = 0, eta_col_theory = 0;
-  double mean_velocity_theory = 0;
-  std::vector<MembraneResult> membranes;  // rho g R^2 / (8 eta_theory) (cylinder), rho g d^2 / (12 eta) (slit)
+  double mean_velocity_theory = 0;  // rho g R^2 / (8 eta_theory) (cylinder), rho g d^2 / (12 eta) (slit)
+  double fit_q_max = 0;              // the Poiseuille fit uses the bins with q < fit_q_max (the bulk)
+  std::vector<MembraneResult> membranes;
 };
 
 // progress(step, total, steps_per_s) is called about twice per second when set.
