@@ -94,6 +94,34 @@ TYPED_TEST(SolventKernels, CellListMatchesReference) {
   }
 }
 
+// Particles that end a step outside the wall are counted, by the stream and by the fused stream
+// + count pass alike: 7 particles start 0.5 beyond the cylinder (R = 5), moving outwards slowly,
+// and are still outside after the step; the 1000 inside stay inside.
+TYPED_TEST(SolventKernels, StreamCountsEscapedParticles) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  const auto g = grid_of(box);
+  auto p = random_particles<Real>(1000, box, cylinder_spec<Real>(), 23u);
+  for (int k = 0; k < 7; ++k) {
+    const double phi = 2 * M_PI * k / 7;
+    p.r.push_back({Real(6 + 5.5 * std::cos(phi)), Real(6 + 5.5 * std::sin(phi)), Real(1 + k)});
+    p.v.push_back({Real(0.3 * std::cos(phi)), Real(0.3 * std::sin(phi)), Real(0)});
+  }
+  const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  auto x = to_view<Real, Exec>(p.r, "x");
+  auto v = to_view<Real, Exec>(p.v, "v");
+  EXPECT_EQ(stream_escapes<Exec>(x, v, cylinder_wall<Real>(), sp), 7);
+  for (int chunks : {0, 2}) {
+    Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+    solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), chunks);
+    solvent::stream_and_count(Exec(), x, v, cylinder_wall<Real>(), sp, escaped, solvent::grid_shift<Real>(1u, 1u, box.a), g, cl);
+    int out = 0;
+    Kokkos::deep_copy(out, escaped);
+    EXPECT_EQ(out, 7) << "chunks " << chunks;
+  }
+}
+
 // The fused stream + count pass: positions and velocities as the stream reference gives them
 // (to the stream's round-off), and, after finish_cell_list, exactly the cell list the reference
 // builds from the streamed positions, on the chunked and the atomic path.
