@@ -21,6 +21,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
         state_(int(s.n_particles()), grid_.n_cells()),
         stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
         reorder_every_(s.run.reorder_every),
+        check_every_(s.run.sync_every > 0 ? s.run.sync_every : default_sync_every),
         profile_geom_(profile),
         profile_bins_("mpcflow::profile_bins", n_bins),
         times_{{"stream_count"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}},
@@ -43,7 +44,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
     stage(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
       stage(3, [&] { state_.reorder(exec); });
-    if (step % check_every == 0) check_state(step);
+    if (step % uint32_t(check_every_) == 0) check_state(step);
   }
 
   void check_state(int64_t step) override {
@@ -51,7 +52,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
     Kokkos::deep_copy(out, escaped_);
     if (out > 0)
       throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(out) + " solvent particles ended outside the wall " +
-                             (check_every > 1 ? "in the steps since step " + std::to_string(last_checked_) + " " : "") +
+                             (check_every_ > 1 ? "in the steps since step " + std::to_string(last_checked_) + " " : "") +
                              "(bounce-back failed: check solvent.dt and the velocities)");
     last_checked_ = step;
   }
@@ -80,21 +81,21 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
 
  private:
   // Stage timing needs a fence after the stage, the escape check a copy from device memory. Both
-  // are free on host backends (an OpenMP region ends joined), so there they happen every step; on
-  // a device they would serialise the launches, so there every stage is timed on every
-  // check_every-th call (its total scaled by calls / timed calls) and the escapes are checked
-  // every check_every steps and by the run loop at the end.
-  static constexpr int check_every =
+  // are free on host backends (an OpenMP region ends joined), so by default they happen every
+  // step there; on a device they would serialise the launches, so there every stage is timed on
+  // every 16th call (its total scaled by calls / timed calls) and the escapes are checked every
+  // 16 steps and by the run loop at the end. `run.sync_every` overrides the interval.
+  static constexpr int default_sync_every =
       Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible ? 1 : 16;
 
   template <class F> void stage(int k, F&& f) {
     StageTime& st = times_[k];
-    if (st.calls++ % check_every != 0) { f(); return; }
+    if (st.calls++ % check_every_ != 0) { f(); return; }
     Kokkos::Timer t;
     f();
     Kokkos::fence();
     timed_seconds_[k] += t.seconds();
-    st.seconds = timed_seconds_[k] * double(st.calls) / double((st.calls + check_every - 1) / check_every);
+    st.seconds = timed_seconds_[k] * double(st.calls) / double((st.calls + check_every_ - 1) / check_every_);
   }
 
   Wall wall_;
@@ -104,6 +105,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   solvent::CollisionParams<Real> collide_{};
   Vec3<Real> shift_{0, 0, 0};
   int reorder_every_;
+  int check_every_;  // run.sync_every
   observables::ProfileGeometry<Real> profile_geom_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, typename Exec::memory_space> profile_bins_;
   std::vector<StageTime> times_;

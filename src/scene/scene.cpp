@@ -43,6 +43,7 @@ Scene parse_scene(const toml::table& table) {
   r.sample_every = int(in.integer("run.sample_every", r.sample_every, 1, 1000000));
   r.reorder_every = int(in.integer("run.reorder_every", r.reorder_every, 0, 1000000));
   r.blocks = int(in.integer("run.blocks", r.blocks, 2, 1000));
+  r.sync_every = int(in.integer("run.sync_every", r.sync_every, 0, 100000));
   r.precision = in.choice("run.precision", r.precision, {"double", "float"});
 
   auto& b = s.box;

@@ -17,6 +17,7 @@ struct RunSection {
   int sample_every = 10;
   int reorder_every = 20;    // physical reordering of the SoA arrays into cell order (0: never)
   int blocks = 10;           // block averages for error bars
+  int sync_every = 0;        // stage timing and escape checks every n steps (0: 1 on host, 16 on a GPU)
   std::string precision = "double";
 };
 struct BoxSection {
