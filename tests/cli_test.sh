@@ -14,6 +14,7 @@ check() {  # description, condition...
 
 "$exe" --help >"$tmp/help" 2>&1
 check "--help exits 0 and lists the commands" grep -q "run" "$tmp/help"
+check "--help shows mpcflow's help, not Kokkos' option list" bash -c "! grep -q -- --kokkos-threads=INT '$tmp/help'"
 "$exe" run --help >"$tmp/runhelp" 2>&1
 check "run --help explains --set" grep -q -- "--set" "$tmp/runhelp"
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <CLI/CLI.hpp>
+#include <cstring>
 #include <Kokkos_Core.hpp>
 #include "default_scene.hpp"
 #include "src/analysis/srd_theory.hpp"
@@ -91,11 +92,15 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
 
 int main(int argc, char** argv) {
   mpcflow::set_openmp_defaults();
+  // Kokkos reads an unprefixed --help as its own and prints its option list; it ignores -h, which
+  // CLI11 takes as the same request. Kokkos' own help stays available as --kokkos-help.
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0) argv[i] = const_cast<char*>("-h");
   Kokkos::ScopeGuard kokkos(argc, argv);
   CLI::App app{
       "mpcflow: multiparticle collision dynamics (SRD) of solvent, vesicles and red blood cells in capillary flow.\n"
       "Units: cell size a = solvent mass m = kBT = 1. Scene keys are documented in configs/README.md.\n"
-      "Kokkos options (--kokkos-threads=N, ...) are accepted before the command."};
+      "Kokkos options (--kokkos-threads=N, ...; --kokkos-help lists them) are accepted before the command."};
   app.require_subcommand(1);
 
   std::string scene, out = "runs/out";
