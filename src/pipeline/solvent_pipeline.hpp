@@ -1,6 +1,7 @@
 #pragma once
 // The solvent pipeline: grid shift -> stream (+ gravity, + wall bounce-back) fused with the
-// sort's count pass -> scan and scatter of the counting sort -> SRD collision (+ virtual particles, + thermostat) -> every n steps the reordering.
+// sort's count pass -> scan and scatter of the counting sort -> SRD collision (+ virtual
+// particles, + thermostat) -> every n steps the reordering.
 // Wall type and thermostat are template parameters: a scene without them pays for neither.
 #include <Kokkos_Timer.hpp>
 #include "kernels/observables/cell_temperature.hpp"
@@ -91,6 +92,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   template <class F> void stage(int k, F&& f) {
     StageTime& st = times_[k];
     if (st.calls++ % check_every_ != 0) { f(); return; }
+    Kokkos::fence();  // on a device, earlier untimed launches may still be queued
     Kokkos::Timer t;
     f();
     Kokkos::fence();
