@@ -50,7 +50,7 @@ void check_wall(const Wall& wall, const reference::WallSpec<Real>& spec) {
 TYPED_TEST(WallGeometry, CylinderMatchesReference) { check_wall<TypeParam>(cylinder_wall<TypeParam>(), cylinder_spec<TypeParam>()); }
 TYPED_TEST(WallGeometry, SlitMatchesReference) { check_wall<TypeParam>(slit_wall<TypeParam>(), slit_spec<TypeParam>()); }
 
-// The empty policy: everything inside, never a crossing, no cut cell (reference: WallKind::none).
+// The empty policy: everything inside, never a crossing, no cut cell (src/reference/no_wall_reference.cpp).
 TYPED_TEST(WallGeometry, NoWallMatchesReference) {
   using Real = TypeParam;
   const reference::WallSpec<Real> none{};

@@ -11,7 +11,7 @@
 //   area_volume_force: one thread per vertex, a gather over its deg incident triangles
 //                    (2 ring neighbours' positions each); writes 3 force components, 1 energy.
 // Energies: a third of each triangle's U_S to each corner; U_V of membrane m to its first vertex.
-#include "kernels/membrane/mesh_topology.hpp"
+#include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
 template <class Real> struct AreaVolumeParams {

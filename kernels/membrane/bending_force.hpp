@@ -11,7 +11,7 @@
 //   bending_curvature: reads the vertex and its ring (deg positions), writes A_i, B_i, e(i) += E_i;
 //   bending_force:     per incident triangle, the three angles' contributions to this vertex;
 //                      reads 2 ring neighbours' positions and A, B per triangle, writes 3 floats.
-#include "kernels/membrane/mesh_topology.hpp"
+#include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
 // cot of the angle at k in triangle (k, p, q) and its gradients with respect to r_p and r_q

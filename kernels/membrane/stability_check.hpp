@@ -6,7 +6,7 @@
 // so the report is the same on every backend; the caller names the force term (see
 // membrane_dynamics.hpp).
 // Thread mapping: one thread per vertex, a min-reduction; traffic 9 reals + deg positions.
-#include "kernels/membrane/mesh_topology.hpp"
+#include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
 enum class Instability : int { none = 0, not_finite = 1, large_step = 2, bond_short = 3, bond_long = 4 };

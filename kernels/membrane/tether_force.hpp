@@ -7,7 +7,7 @@
 // Energy: half of every pair term is added to each end, e(i) += .
 // Thread mapping: one thread per vertex. Traffic per vertex: its position, its deg ring
 // neighbours and ~27 cells' members (positions), 3 force components and 1 energy written.
-#include "kernels/membrane/mesh_topology.hpp"
+#include "kernels/membrane/topology_rebuild.hpp"
 #include "kernels/membrane/vertex_cells.hpp"
 
 namespace mpcflow::membrane {

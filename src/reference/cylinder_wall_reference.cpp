@@ -38,11 +38,5 @@ template <class Real> double cylinder_depth(const WallSpec<Real>& w, const std::
   return w.radius - std::sqrt((r[0] - w.cx) * (r[0] - w.cx) + (r[1] - w.cy) * (r[1] - w.cy));
 }
 
-#define MPCFLOW_CYLINDER_REFERENCE(R)                                                                      \
-  template bool cylinder_inside<R>(const WallSpec<R>&, const std::array<R, 3>&);                         \
-  template R cylinder_hit_time<R>(const WallSpec<R>&, const std::array<R, 3>&, const std::array<R, 3>&); \
-  template bool cylinder_cuts_cell<R>(const WallSpec<R>&, const std::array<double, 3>&, double);         \
-  template double cylinder_depth<R>(const WallSpec<R>&, const std::array<R, 3>&);
-MPCFLOW_CYLINDER_REFERENCE(float)
-MPCFLOW_CYLINDER_REFERENCE(double)
+MPCFLOW_INSTANTIATE_WALL_REFERENCE(cylinder)
 }  // namespace mpcflow::reference

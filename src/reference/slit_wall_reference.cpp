@@ -22,11 +22,5 @@ template <class Real> double slit_depth(const WallSpec<Real>& w, const std::arra
   return std::min(r[1] - w.y_lo, w.y_hi - r[1]);
 }
 
-#define MPCFLOW_SLIT_REFERENCE(R)                                                                      \
-  template bool slit_inside<R>(const WallSpec<R>&, const std::array<R, 3>&);                         \
-  template R slit_hit_time<R>(const WallSpec<R>&, const std::array<R, 3>&, const std::array<R, 3>&); \
-  template bool slit_cuts_cell<R>(const WallSpec<R>&, const std::array<double, 3>&, double);         \
-  template double slit_depth<R>(const WallSpec<R>&, const std::array<R, 3>&);
-MPCFLOW_SLIT_REFERENCE(float)
-MPCFLOW_SLIT_REFERENCE(double)
+MPCFLOW_INSTANTIATE_WALL_REFERENCE(slit)
 }  // namespace mpcflow::reference

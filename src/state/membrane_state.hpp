@@ -5,7 +5,7 @@
 #include <array>
 #include <stdexcept>
 #include <vector>
-#include "kernels/membrane/mesh_topology.hpp"
+#include "kernels/membrane/topology_rebuild.hpp"
 #include "kernels/membrane/spring_network_force.hpp"
 #include "kernels/membrane/topology_rebuild.hpp"
 #include "src/state/membrane_mesh.hpp"
