@@ -6,6 +6,7 @@
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
 #include "kernels/observables/cell_temperature.hpp"
+#include "kernels/observables/flow_field.hpp"
 #include "kernels/observables/flow_profile.hpp"
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
@@ -101,6 +102,13 @@ template <class Real> void BM_FlowProfile(benchmark::State& state, int lz) {
   const observables::ProfileGeometry<Real> g{observables::ProfileAxis::radial, Real(9), Real(9), Real(0.5)};
   timed_loop(state, c.s.size(), [&] { observables::flow_profile(Exec(), c.s.x, c.s.v, g, bins); });
 }
+// The vesicle-frame field of the capillary runs: 16 x 160 bins of 0.5 a.
+template <class Real> void BM_FlowField(benchmark::State& state, int lz) {
+  Capillary<Real> c(lz);
+  const observables::FieldGeometry g{9.0, 9.0, 0.5, 0.5, double(lz), 16, 2 * lz};
+  Kokkos::View<double* [3], Kokkos::LayoutRight, Exec::memory_space> bins("bins", g.n_r * g.n_z);
+  timed_loop(state, c.s.size(), [&] { observables::flow_field(Exec(), c.s.x, c.s.v, g, 0.3 * lz, bins); });
+}
 
 // The full step as the program runs it (stream + sort + collision + reordering every 20 steps).
 template <class Real> void BM_SolventStep(benchmark::State& state, int lz, int reorder_every = 20) {
@@ -129,6 +137,7 @@ template <class Real> void register_all(const char* precision) {
       {"CellSort", BM_CellSort<Real>},
       {"Collision", BM_Collision<Real>},    {"Reorder", BM_Reorder<Real>},
       {"CellTemperature", BM_CellTemperature<Real>}, {"FlowProfile", BM_FlowProfile<Real>},
+      {"FlowField", BM_FlowField<Real>},
       {"SolventStep", [](benchmark::State& st, int lz) { BM_SolventStep<Real>(st, lz); }}};
   for (const auto& [name, fn] : kernels)
     for (const int lz : {80, 800}) {
