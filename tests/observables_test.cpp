@@ -20,15 +20,25 @@ namespace {
 void expect_close(double a, double b, const char* what, size_t k) {
   EXPECT_NEAR(a, b, 1e-9 * (1 + std::fabs(b))) << what << " bin " << k;
 }
+// 20000 particles in the cylinder with a drift 0.3 along z, on the host and the device.
+template <class Real, class Exec> struct Sampled {
+  reference::BoxSpec<Real> box = cylinder_box<Real>();
+  reference::Particles<Real> p;
+  Vec3View<Real, Exec> x, v;
+  explicit Sampled(unsigned seed)
+      : p(random_particles<Real>(20000, box, cylinder_spec<Real>(), seed, 1.0, 0.3)),
+        x(to_view<Real, Exec>(p.r, "x")), v(to_view<Real, Exec>(p.v, "v")) {}
+};
 }  // namespace
 
 TYPED_TEST(Observables, CellTemperatureMatchesReference) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  const auto box = cylinder_box<Real>();
-  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 5u, 1.0, 0.3);
-  auto x = to_view<Real, Exec>(p.r, "x");
-  auto v = to_view<Real, Exec>(p.v, "v");
+  const Sampled<Real, Exec> s0(5u);
+  const auto& box = s0.box;
+  const auto& p = s0.p;
+  const auto& x = s0.x;
+  const auto& v = s0.v;
   const auto g = grid_of(box);
   const auto s = solvent::grid_shift<Real>(3u, 9u, box.a);
   solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
@@ -48,10 +58,10 @@ TYPED_TEST(Observables, CellTemperatureMatchesReference) {
 TYPED_TEST(Observables, FlowProfileMatchesReference) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  const auto box = cylinder_box<Real>();
-  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 6u, 1.0, 0.3);
-  auto x = to_view<Real, Exec>(p.r, "x");
-  auto v = to_view<Real, Exec>(p.v, "v");
+  const Sampled<Real, Exec> s(6u);
+  const auto& p = s.p;
+  const auto& x = s.x;
+  const auto& v = s.v;
   Kokkos::View<double* [2], Kokkos::LayoutRight, typename Exec::memory_space> bins("bins", 12);
   observables::flow_profile(Exec(), x, v, {observables::ProfileAxis::radial, Real(6), Real(6), Real(0.5)}, bins);
   const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), bins);
@@ -67,10 +77,10 @@ TYPED_TEST(Observables, FlowProfileMatchesReference) {
 TYPED_TEST(Observables, FlowFieldMatchesReference) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  const auto box = cylinder_box<Real>();
-  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 7u, 1.0, 0.3);
-  auto x = to_view<Real, Exec>(p.r, "x");
-  auto v = to_view<Real, Exec>(p.v, "v");
+  const Sampled<Real, Exec> s(7u);
+  const auto& p = s.p;
+  const auto& x = s.x;
+  const auto& v = s.v;
   const observables::FieldGeometry geom{6.0, 6.0, 0.5, 0.5, 10.0, 10, 20};
   const int nb = geom.n_r * geom.n_z;
   Kokkos::View<double* [3], Kokkos::LayoutRight, typename Exec::memory_space> bins("bins", nb);
