@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """Plots a run directory: DIR/profile.png (velocity profile with error bars against the SRD-theory
-Poiseuille profile, and the density profile) and DIR/timeseries.png (temperature and mean velocity).
+Poiseuille profile, and the density profile), DIR/timeseries.png (temperature and mean velocity),
+and where the run has them DIR/membrane.png (shape descriptors and velocities over time, from
+membrane_timeseries.csv) and DIR/flow_field.png (the flow in the vesicle's frame, the paper's
+Fig. 5, from flow_field.csv).
 
     scripts/plot_run.py runs/default
 """
@@ -9,6 +12,8 @@ import json
 import os
 import sys
 
+import numpy as np
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -16,9 +21,61 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read_csv(path):
+    """Numeric columns of a CSV file (columns holding text, such as shape classes, are left out)."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    out = {}
+    for k in rows[0] if rows else []:
+        try:
+            out[k] = [float(r[k]) for r in rows]
+        except ValueError:
+            pass
+    return out
+
+
+# Shape descriptors and velocities drawn over time, each where membrane_timeseries.csv has it.
+MEMBRANE_PANELS = [("reduced_volume", "$V^*$"), ("asphericity", "asphericity"),
+                   ("lmax", "$l_{max}$"), ("rmax", "$r_{max}$"), ("ldmp", "$l_{dmp}$"),
+                   ("vves", "$v_{ves}$"), ("bending_energy", "$E_b$")]
+
+
+def plot_membrane(run_dir, title):
+    m = read_csv(os.path.join(run_dir, "membrane_timeseries.csv"))
+    panels = [(k, label) for k, label in MEMBRANE_PANELS if k in m]
+    if not panels:
+        return
+    fig, ax = plt.subplots(len(panels), 1, figsize=(6, 1.6 * len(panels) + 1), sharex=True, squeeze=False)
+    for a, (k, label) in zip(ax[:, 0], panels):
+        a.plot(m["time"], m[k], lw=0.8)
+        a.set_ylabel(label)
+    ax[-1, 0].set_xlabel("time")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "membrane.png"), dpi=120)
+
+
+def plot_flow_field(run_dir, title):
+    """v_z in the vesicle frame as colours, (v_r, v_z) as arrows, mirrored to -r like the paper's Fig. 5."""
+    f = read_csv(os.path.join(run_dir, "flow_field.csv"))
+    r, z = np.unique(f["r"]), np.unique(f["zeta"])
+    shape = (len(z), len(r))
+    vz, vr, rho = (np.reshape(f[k], shape) for k in ("v_z", "v_r", "density"))
+    rr = np.concatenate([-r[::-1], r])
+    mirror = lambda a, sign: np.concatenate([sign * a[:, ::-1], a], axis=1)  # noqa: E731
+    fig, ax = plt.subplots(figsize=(5, 7))
+    lim = np.max(np.abs(vz)) or 1.0
+    im = ax.pcolormesh(rr, z, mirror(vz, 1), cmap="RdBu_r", vmin=-lim, vmax=lim, shading="nearest")
+    ax.contour(rr, z, mirror(rho, 1), levels=[0.5 * np.median(rho[rho > 0])], colors="k", linewidths=0.8)
+    step = max(1, len(r) // 8)
+    ax.quiver(rr[::step], z[::step], mirror(vr, -1)[::step, ::step], mirror(vz, 1)[::step, ::step], scale_units="xy")
+    fig.colorbar(im, ax=ax, label="$v_z - v_{ves}$")
+    ax.set_xlabel("r")
+    ax.set_ylabel("$z - z_{ves}$")
+    ax.set_ylim(max(z.min(), -20), min(z.max(), 20))  # the vesicle and its wake, as in the paper
+    ax.set_aspect("equal")
+    ax.set_title(title + "\n(contour: half the bulk density)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "flow_field.png"), dpi=120)
 
 
 def main(run_dir):
@@ -56,6 +113,10 @@ def main(run_dir):
         ax[1].set_xlabel(q)
         fig.tight_layout()
         fig.savefig(os.path.join(run_dir, "profile.png"), dpi=120)
+    if os.path.exists(os.path.join(run_dir, "membrane_timeseries.csv")):
+        plot_membrane(run_dir, summary["scene"])
+    if os.path.exists(os.path.join(run_dir, "flow_field.csv")):
+        plot_flow_field(run_dir, summary["scene"])
     return 0
 
 
