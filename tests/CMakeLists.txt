@@ -24,3 +24,11 @@ set_tests_properties(physics PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpcflow>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The bending-rigidity spectrum analysis (scripts/validate_bending_rigidity.py) on synthetic
+# surfaces; needs Debian's python3 with python3-numpy (scripts/setup.sh installs it).
+find_program(MPCFLOW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MPCFLOW_PYTHON3)
+  add_test(NAME bending-spectrum COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bending_spectrum_test.py)
+  set_tests_properties(bending-spectrum PROPERTIES TIMEOUT 300)
+endif()

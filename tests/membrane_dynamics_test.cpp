@@ -32,14 +32,16 @@ template <class Real, class Space> void thermal_velocities(MembraneState<Real, S
     reference::RandomStream rng(seed, 2u, 0u, uint32_t(i));
     for (int c = 0; c < 3; ++c) { v[i][c] = std::sqrt(kBT / mass) * rng.normal(); mean[c] += v[i][c] / n; }
   }
+  auto hv = Kokkos::create_mirror_view(s.v);
   for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) s.v(i, c) = Real(v[i][c] - mean[c]);
+    for (int c = 0; c < 3; ++c) hv(i, c) = Real(v[i][c] - mean[c]);
+  Kokkos::deep_copy(s.v, hv);
 }
 
 template <class Real, class Space> double kinetic(const MembraneState<Real, Space>& s, double mass) {
   double k = 0;
-  for (int i = 0; i < s.n_vertices(); ++i)
-    for (int c = 0; c < 3; ++c) k += 0.5 * mass * double(s.v(i, c)) * double(s.v(i, c));
+  for (const auto& vi : test::to_host(s.v))
+    for (int c = 0; c < 3; ++c) k += 0.5 * mass * vi[c] * vi[c];
   return k;
 }
 }  // namespace
@@ -85,11 +87,11 @@ TEST(MembraneStability, CheckMatchesReference) {
     return std::make_pair(got, why);
   };
   EXPECT_EQ(run("at rest").first, s.n_vertices());
-  s.v(120, 1) = 20 * b / dt;
+  test::set_entry(s.v, 120, 1, 20 * b / dt);
   EXPECT_EQ(run("fast vertex"), std::make_pair(120, membrane::Instability::large_step));
-  s.f(90, 2) = std::nan("");
+  test::set_entry(s.f, 90, 2, std::nan(""));
   EXPECT_EQ(run("NaN force"), std::make_pair(90, membrane::Instability::not_finite));
-  s.x(40, 0) += 0.5 * b;
+  test::set_entry(s.x, 40, 0, test::get_entry(s.x, 40, 0) + 0.5 * b);
   EXPECT_LE(run("stretched bonds").first, 40);
 }
 
@@ -122,8 +124,8 @@ TEST(PhysicsMembraneNVE, EnergyAndMomentumConserved) {
   EXPECT_LT(worst, 0.02 * k0);
   EXPECT_LT(std::fabs(last - first), 2e-3 * k0);
   Vec p{0, 0, 0};
-  for (int i = 0; i < s.n_vertices(); ++i)
-    for (int c = 0; c < 3; ++c) p[c] += 10.0 * s.v(i, c);
+  for (const auto& vi : test::to_host(s.v))
+    for (int c = 0; c < 3; ++c) p[c] += 10.0 * vi[c];
   for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(p[c]), 1e-9 * std::sqrt(10.0 * s.n_vertices()));
 }
 

@@ -43,13 +43,18 @@ std::vector<Case> cases(const MembraneMesh& mesh) {
     for (int j = i + 1; j < mesh.n_vertices(); ++j) pmin = std::min(pmin, dist(i, j));
   const double bmean = bsum / edges.size();
   MembraneModel base;
-  base.bond_length = 1;
+  // limits in units of the potentials' length unit b, here 0.8 of the mean bond (the mesh's
+  // bonds are ~1: b != 1, so a kernel or twin that ignores b fails)
+  const double b = 0.8 * bmean;
+  base.bond_length = b;
   base.k_b = 2;
   base.kappa = 20;
   MembraneModel bond_zone = base, wide = base, area = base, springs = base;
-  bond_zone.l_min = 0.95 * pmin; bond_zone.l_c1 = 0.95 * bmean; bond_zone.l_c0 = 1.05 * bmean; bond_zone.l_max = 1.02 * bmax;
+  bond_zone.l_min = 0.95 * pmin / b; bond_zone.l_c1 = 0.95 * bmean / b; bond_zone.l_c0 = 1.05 * bmean / b;
+  bond_zone.l_max = 1.02 * bmax / b;
   // repulsion reaching second neighbours (non-bonded pairs through the cell search)
-  wide.l_min = 0.95 * pmin; wide.l_c1 = 1.9 * bmean; wide.l_c0 = 1.95 * bmean; wide.l_max = std::max(2.0 * bmean, 1.02 * bmax);
+  wide.l_min = 0.95 * pmin / b; wide.l_c1 = 1.9 * bmean / b; wide.l_c0 = 1.95 * bmean / b;
+  wide.l_max = std::max(2.0 * bmean, 1.02 * bmax) / b;
   area.k_S = 4000; area.S0 = 0.41; area.k_V = 1;
   springs.spring_network = true; springs.k_el = 16;
   return {{"tether_bonds", MembraneTerm::tether, bond_zone}, {"tether_excluded_volume", MembraneTerm::tether, wide},
@@ -61,7 +66,10 @@ reference::RefForces reference_term(const Case& c, const MembraneMesh& mesh) {
   const auto rm = test::to_ref(mesh);
   const auto& p = c.model;
   switch (c.term) {
-    case MembraneTerm::tether: return reference::tether_force_reference(rm, {p.k_b, p.l_min, p.l_c1, p.l_c0, p.l_max});
+    case MembraneTerm::tether: {
+      const double b = p.bond_length;
+      return reference::tether_force_reference(rm, {p.k_b, b * p.l_min, b * p.l_c1, b * p.l_c0, b * p.l_max, b});
+    }
     case MembraneTerm::bending: return reference::bending_force_reference(rm, p.kappa);
     case MembraneTerm::area_volume: return reference::area_volume_force_reference(rm, p.k_S, p.S0, p.k_V, kV0);
     default: {
@@ -153,12 +161,12 @@ TEST(MembraneForceGradient, ForceIsMinusEnergyGradient) {
       fk.push_back(f[i]);
       fd.push_back({0, 0, 0});
       for (int d = 0; d < 3; ++d) {
-        const double x0 = k.s.x(i, d);
-        k.s.x(i, d) = x0 + h;
+        const double x0 = test::get_entry(k.s.x, i, d);
+        test::set_entry(k.s.x, i, d, x0 + h);
         const double ep = k.energy();
-        k.s.x(i, d) = x0 - h;
+        test::set_entry(k.s.x, i, d, x0 - h);
         const double em = k.energy();
-        k.s.x(i, d) = x0;
+        test::set_entry(k.s.x, i, d, x0);
         fd.back()[d] = -(ep - em) / (2 * h);
       }
     }

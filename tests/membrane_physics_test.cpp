@@ -67,10 +67,10 @@ TEST(PhysicsMembraneRelax, VesicleReachesDiscocyte) {
     if (step < 8000 || step % 500 != 0) continue;
     const MembraneShape sh = analyse_membrane(s.to_mesh(), 0);
     EXPECT_EQ(sh.shape_class, "discocyte") << "step " << step;
-    ASSERT_EQ(sh.axis_crossings.size(), 2u);
+    ASSERT_EQ(sh.profile.crossings.size(), 2u);
     area += sh.area;
     volume += sh.volume;
-    ratio += (sh.axis_crossings[1] - sh.axis_crossings[0]) / sh.axial_extent;
+    ratio += (sh.profile.crossings[1] - sh.profile.crossings[0]) / sh.profile.length;
     eb += dyn.bending_energy(s)[0];
     ++samples;
   }

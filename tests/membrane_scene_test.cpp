@@ -44,6 +44,9 @@ TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
   expect(error_of({"membrane.model=\"gel\""}), {"membrane.model", "gel", "fluid"});
   expect(error_of({"membrane.l_c1=1.2"}), {"l_min < l_c1 < l_c0 < l_max"});
   expect(error_of({"membrane.kapa=3"}), {"membrane.kapa"});
+  // V* > 1: the sphere of area 407 holds 407^1.5 / (6 sqrt(pi)) = 772.06; just below it is allowed
+  expect(error_of({"membrane.volume=2000"}), {"membrane.volume", "2000", "772.0", "membrane.area", "407"});
+  EXPECT_EQ(error_of({"membrane.volume=772.0"}), "");
   expect(error_of({}, "[membrane]\nkappa = 10\n[solvent]\ndensity = 10\n"), {"coupling"});
   EXPECT_EQ(error_of({}), "");
 }

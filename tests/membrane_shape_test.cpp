@@ -37,28 +37,113 @@ MembraneMesh stretched(double sz) {
   for (auto& p : m.x) p[2] *= sz;
   return m;
 }
+// Deflated without a symmetry axis: r = R (1 - 1.5 (x^4 + y^4 + z^4 - 3/5)) on the unit sphere
+// directions, dimpled at the six face centres (r = 0.4 R) and bulging along the eight body
+// diagonals (r = 1.4 R); cubic symmetry makes the gyration tensor isotropic.
+MembraneMesh dimpled_cube() {
+  MembraneMesh m = sphere();
+  for (auto& p : m.x) {
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    double q = 0;
+    for (int c = 0; c < 3; ++c) q += std::pow(p[c] / r, 4);
+    for (int c = 0; c < 3; ++c) p[c] *= 1 - 1.5 * (q - 0.6);
+  }
+  return m;
+}
+// The box [-1, 1]^2 x [-sz, sz], each face split into two triangles by a diagonal through its
+// centre: the axes through the centroid pierce the faces exactly on a shared edge.
+MembraneMesh box(double sz) {
+  MembraneMesh m;
+  for (int i = 0; i < 8; ++i) m.x.push_back({i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? sz : -sz});
+  const int quads[6][4] = {{4, 5, 7, 6}, {0, 2, 3, 1}, {1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3}, {0, 1, 5, 4}};
+  for (const auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  m.vertex_offset = {0, 8};
+  m.triangle_offset = {0, 12};
+  return m;
+}
 }  // namespace
 
+// The 500-vertex sphere of radius 5: descriptors against the continuum within the mesh's
+// discretisation error (chord error ~ b^2 / (8 R^2) ~ 0.5% in area and volume; the discrete
+// mean curvature within 3% of 1/R, measured ~1%).
 TEST(MembraneShape, SphereDescriptors) {
   const MembraneShape s = analyse_membrane(sphere(), 0);
-  // a 500-vertex inscribed polyhedron: area and volume a little below the sphere's (by ~0.7%
-  // and ~1%, the chord error ~ b^2 / (8 R^2) per triangle), V* within 0.5% of 1
   EXPECT_NEAR(s.area, 4 * M_PI * 25, 0.01 * 4 * M_PI * 25);
   EXPECT_NEAR(s.volume, 4 * M_PI * 125 / 3, 0.015 * 4 * M_PI * 125 / 3);
   EXPECT_NEAR(s.reduced_volume, 1.0, 0.005);
   EXPECT_LT(s.asphericity, 1e-3);
   EXPECT_EQ(s.shape_class, "sphere");
+  const AxialProfile& p = s.profile;
+  ASSERT_EQ(p.crossings.size(), 2u);
+  EXPECT_NEAR(p.crossings[0], -5.0, 0.05);
+  EXPECT_NEAR(p.crossings[1], 5.0, 0.05);
+  EXPECT_NEAR(p.length, 10.0, 0.05);
+  EXPECT_NEAR(p.r_max, 5.0, 0.05);
+  EXPECT_LT(p.dimple_front, 0.05);
+  EXPECT_LT(p.dimple_rear, 0.05);
+  EXPECT_NEAR(p.h_front, 0.2, 0.03 * 0.2);
+  EXPECT_NEAR(p.h_rear, 0.2, 0.03 * 0.2);
 }
 
+// Shapes whose class is known by construction (criteria in docs/physics.md §6).
 TEST(MembraneShape, ClassifiesKnownShapes) {
   EXPECT_EQ(analyse_membrane(stretched(2.0), 0).shape_class, "prolate");
   EXPECT_EQ(analyse_membrane(stretched(0.5), 0).shape_class, "oblate");
   const MembraneShape d = analyse_membrane(discocyte(), 0);
   EXPECT_EQ(d.shape_class, "discocyte");
   EXPECT_LT(d.reduced_volume, 0.75);
-  EXPECT_EQ(analyse_membrane(stomatocyte(), 0).shape_class, "stomatocyte");
+  // biconcave: both ends dimpled by ~(rim - centre) half-thickness, concave (H < 0) at the centre
+  EXPECT_GT(d.profile.dimple_front, 0.1 * d.profile.length);
+  EXPECT_GT(d.profile.dimple_rear, 0.1 * d.profile.length);
+  EXPECT_LT(d.profile.h_front, 0);
+  EXPECT_LT(d.profile.h_rear, 0);
+  const MembraneShape st = analyse_membrane(stomatocyte(), 0);
+  EXPECT_EQ(st.shape_class, "stomatocyte");
+  EXPECT_LT(st.reduced_volume, 0.8);
   // a thin disk has asphericity 1/4
   EXPECT_NEAR(analyse_membrane(stretched(1e-3), 0).asphericity, 0.25, 1e-3);
+}
+
+// Low V* with an isotropic gyration tensor (asphericity ~ 0, like the no-flip run at V* = 0.75
+// that used to be called a sphere): not a sphere.
+TEST(MembraneShape, DeflatedIsotropicShapeIsNotASphere) {
+  const MembraneShape s = analyse_membrane(dimpled_cube(), 0);
+  EXPECT_LT(s.asphericity, 0.01);
+  EXPECT_LT(s.reduced_volume, 0.9);
+  EXPECT_EQ(s.shape_class, "irregular");
+}
+
+// The axis through a shared edge is one crossing, not two: the 2:2:4 box is prolate with two
+// crossings at +-2 along every principal axis count (before the fix: four, "stomatocyte").
+TEST(MembraneShape, CrossingOnASharedEdgeCountsOnce) {
+  const MembraneMesh m = box(2.0);
+  check_closed_surface(m);
+  const MembraneShape s = analyse_membrane(m, 0);
+  EXPECT_NEAR(s.volume, 16.0, 1e-12);
+  EXPECT_EQ(s.max_crossings, 2);
+  ASSERT_EQ(s.profile.crossings.size(), 2u);
+  EXPECT_NEAR(s.profile.crossings[0], -2.0, 1e-12);
+  EXPECT_NEAR(s.profile.crossings[1], 2.0, 1e-12);
+  EXPECT_EQ(s.shape_class, "prolate");
+  EXPECT_EQ(analyse_membrane(box(0.5), 0).shape_class, "oblate");
+}
+
+// The profile along a given axis (the capillary axis of the flow classes): the 2:1 prolate
+// along z has length 4R, r_max = R and at its poles H = c / a^2 = 2 / R (spheroid, semi-axes
+// a = R, c = 2R), within 10% at this resolution (the pole triangles are stretched 2:1).
+TEST(MembraneShape, ProfileAlongAGivenAxis) {
+  const AxialProfile p = axial_profile(stretched(2.0), 0, {0, 0, 1});
+  EXPECT_NEAR(p.length, 20.0, 0.1);
+  EXPECT_NEAR(p.r_max, 5.0, 0.05);
+  ASSERT_EQ(p.crossings.size(), 2u);
+  EXPECT_NEAR(p.h_front, 0.4, 0.04);
+  EXPECT_NEAR(p.h_rear, 0.4, 0.04);
+  const AxialProfile q = axial_profile(stretched(2.0), 0, {1, 0, 0});
+  EXPECT_NEAR(q.length, 10.0, 0.05);
+  EXPECT_NEAR(q.r_max, 10.0, 0.1);
 }
 
 TEST(MembraneVtp, WritesParaViewPolyData) {

@@ -56,6 +56,16 @@ template <class V> std::vector<reference::Vec> to_host(const V& v) {
   return out;
 }
 
+// Host write and read of one entry of a View that may live on a device (a rank-0 subview).
+template <class V> void set_entry(const V& v, int i, int c, double value) {
+  Kokkos::deep_copy(Kokkos::subview(v, i, c), typename V::non_const_value_type(value));
+}
+template <class V> double get_entry(const V& v, int i, int c) {
+  typename V::non_const_value_type h;
+  Kokkos::deep_copy(h, Kokkos::subview(v, i, c));
+  return double(h);
+}
+
 template <class V> double sum_host(const V& e) {
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), e);
   double s = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <Eigen/Dense>
 
 namespace mpcflow {
@@ -9,18 +10,116 @@ namespace {
 using V3 = Eigen::Vector3d;
 V3 pos(const MembraneMesh& m, int i) { return {m.x[i][0], m.x[i][1], m.x[i][2]}; }
 
-// Classes, in order: sphere (asphericity < 0.01); stomatocyte (the symmetry axis pierces the
-// membrane at four or more points, or at two whose midpoint lies more than a quarter of the
-// axial extent from the centroid: a cup, both sheets on one side);
-// prolate (the unique axis is the long one); discocyte (oblate with a centre thickness below
-// 80% of the axial extent: biconcave); oblate otherwise.
-std::string classify(const MembraneShape& s, bool long_axis_unique) {
-  if (s.asphericity < 0.01) return "sphere";
-  const auto& z = s.axis_crossings;
-  if (z.size() >= 4 || (z.size() == 2 && std::fabs(z[0] + z[1]) > 0.5 * s.axial_extent)) return "stomatocyte";
-  if (long_axis_unique) return "prolate";
-  if (z.size() == 2 && z[1] - z[0] < 0.8 * s.axial_extent) return "discocyte";
+V3 centroid(const MembraneMesh& m, int v0, int v1) {
+  V3 c = V3::Zero();
+  for (int i = v0; i < v1; ++i) c += pos(m, i);
+  return c / double(v1 - v0);
+}
+
+// Gompper–Kroll L_i / sigma_i (docs/physics.md §6, bending) of the vertices of triangles
+// [t0, t1): the angle opposite bond pq adds cot/2 to w_pq, i.e. (cot/2)(x_p - x_q) to L_p and
+// (cot/8) r_pq^2 to sigma_p (and the same with p, q swapped).
+std::vector<std::array<double, 3>> l_over_sigma(const MembraneMesh& m, int t0, int t1) {
+  std::vector<V3> l(m.x.size(), V3::Zero());
+  std::vector<double> sigma(m.x.size(), 0.0);
+  for (int t = t0; t < t1; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int s = m.triangles[t][k], p = m.triangles[t][(k + 1) % 3], q = m.triangles[t][(k + 2) % 3];
+      const V3 a = pos(m, p) - pos(m, s), b = pos(m, q) - pos(m, s), d = pos(m, p) - pos(m, q);
+      const double cot = a.dot(b) / a.cross(b).norm();
+      l[p] += 0.5 * cot * d;
+      l[q] -= 0.5 * cot * d;
+      sigma[p] += 0.125 * cot * d.squaredNorm();
+      sigma[q] += 0.125 * cot * d.squaredNorm();
+    }
+  std::vector<std::array<double, 3>> out(m.x.size(), {0, 0, 0});
+  for (size_t i = 0; i < out.size(); ++i)
+    if (sigma[i] != 0)
+      for (int c = 0; c < 3; ++c) out[i][c] = l[i][c] / sigma[i];
+  return out;
+}
+
+// The line c + s u, s real, against each triangle (2D point-in-triangle in the plane normal to
+// u, height by barycentric interpolation). A line through an edge or a vertex hits every
+// triangle sharing it at the same height: such hits (within 1e-9 of the length) count once.
+struct Hit {
+  double z;
+  int t;
+  double w[3];  // barycentric weights of the triangle's corners
+};
+std::vector<Hit> axis_hits(const MembraneMesh& m, int t0, int t1, const V3& c, const V3& u, double length) {
+  const V3 e1 = u.unitOrthogonal(), e2 = u.cross(e1);
+  std::vector<Hit> hits;
+  for (int t = t0; t < t1; ++t) {
+    double px[3], py[3], pz[3];
+    for (int k = 0; k < 3; ++k) {
+      const V3 d = pos(m, m.triangles[t][k]) - c;
+      px[k] = d.dot(e1); py[k] = d.dot(e2); pz[k] = d.dot(u);
+    }
+    const double det = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+    if (det == 0) continue;
+    const double l1 = (-px[0] * (py[2] - py[0]) + (px[2] - px[0]) * py[0]) / det;
+    const double l2 = (-(px[1] - px[0]) * py[0] + px[0] * (py[1] - py[0])) / det;
+    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+    hits.push_back({pz[0] + l1 * (pz[1] - pz[0]) + l2 * (pz[2] - pz[0]), t, {1 - l1 - l2, l1, l2}});
+  }
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.z < b.z; });
+  std::vector<Hit> distinct;
+  for (const Hit& h : hits)
+    if (distinct.empty() || h.z - distinct.back().z > 1e-9 * length) distinct.push_back(h);
+  return distinct;
+}
+
+// Classes (docs/physics.md §6), in order:
+//   stomatocyte: an invagination, i.e. a principal axis line meets the membrane >= 4 times, or
+//     the symmetry axis meets it twice with the midpoint more than length/4 from the centroid
+//     (a cup: both sheets on one side);
+//   sphere: V* >= 0.97 and asphericity < 0.01;
+//   irregular: asphericity < 0.01 at V* < 0.97 (deflated without a symmetry axis: no
+//     axisymmetric class applies);
+//   prolate: the long axis is the unique one;
+//   discocyte: oblate with two crossings and a centre thickness below 0.8 of the length
+//     (dimple_front + dimple_rear > 0.2 length: biconcave);
+//   oblate otherwise.
+std::string classify(const MembraneShape& s) {
+  const AxialProfile& p = s.profile;
+  const auto& z = p.crossings;
+  if (s.max_crossings >= 4 || (z.size() == 2 && std::fabs(z[0] + z[1]) > 0.5 * p.length)) return "stomatocyte";
+  if (s.asphericity < 0.01) return s.reduced_volume >= 0.97 ? "sphere" : "irregular";
+  if (s.long_axis_unique) return "prolate";
+  if (z.size() == 2 && z[1] - z[0] < 0.8 * p.length) return "discocyte";
   return "oblate";
+}
+
+AxialProfile profile_along(const MembraneMesh& m, int membrane, const V3& u) {
+  AxialProfile p;
+  for (int k = 0; k < 3; ++k) p.axis[k] = u[k];
+  const int v0 = m.vertex_offset[membrane], v1 = m.vertex_offset[membrane + 1];
+  const int t0 = m.triangle_offset[membrane], t1 = m.triangle_offset[membrane + 1];
+  const V3 c = centroid(m, v0, v1);
+  p.z_min = 1e300; p.z_max = -1e300;
+  for (int i = v0; i < v1; ++i) {
+    const V3 d = pos(m, i) - c;
+    const double z = d.dot(u);
+    p.z_min = std::min(p.z_min, z);
+    p.z_max = std::max(p.z_max, z);
+    p.r_max = std::max(p.r_max, (d - z * u).norm());
+  }
+  p.length = p.z_max - p.z_min;
+  const std::vector<Hit> hits = axis_hits(m, t0, t1, c, u, p.length);
+  for (const Hit& h : hits) p.crossings.push_back(h.z);
+  if (hits.empty()) return p;
+  p.dimple_front = p.z_max - hits.back().z;
+  p.dimple_rear = hits.front().z - p.z_min;
+  const std::vector<double> h = mean_curvature(m, l_over_sigma(m, t0, t1));
+  auto h_at = [&](const Hit& x) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) s += x.w[k] * h[m.triangles[x.t][k]];
+    return s;
+  };
+  p.h_front = h_at(hits.back());
+  p.h_rear = h_at(hits.front());
+  return p;
 }
 }  // namespace
 
@@ -43,13 +142,15 @@ std::vector<double> mean_curvature(const MembraneMesh& mesh, const std::vector<s
   return h;
 }
 
+AxialProfile axial_profile(const MembraneMesh& mesh, int membrane, const std::array<double, 3>& axis) {
+  return profile_along(mesh, membrane, V3(axis[0], axis[1], axis[2]).normalized());
+}
+
 MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
   MembraneShape s;
   const int v0 = mesh.vertex_offset[membrane], v1 = mesh.vertex_offset[membrane + 1];
   const int t0 = mesh.triangle_offset[membrane], t1 = mesh.triangle_offset[membrane + 1];
-  V3 com = V3::Zero();
-  for (int i = v0; i < v1; ++i) com += pos(mesh, i);
-  com /= double(v1 - v0);
+  const V3 com = centroid(mesh, v0, v1);
   for (int t = t0; t < t1; ++t) {
     const auto& tr = mesh.triangles[t];
     const V3 a = pos(mesh, tr[0]) - com, b = pos(mesh, tr[1]) - com, c = pos(mesh, tr[2]) - com;
@@ -70,33 +171,14 @@ MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
   const double rg2 = lam.sum();
   s.asphericity = ((lam[0] - lam[1]) * (lam[0] - lam[1]) + (lam[1] - lam[2]) * (lam[1] - lam[2]) +
                    (lam[2] - lam[0]) * (lam[2] - lam[0])) / (2 * rg2 * rg2);
-  const bool long_unique = lam[2] - lam[1] > lam[1] - lam[0];
-  const V3 u = eig.eigenvectors().col(long_unique ? 2 : 0);
-  double zmin = 1e300, zmax = -1e300;
-  for (int i = v0; i < v1; ++i) {
-    const double z = (pos(mesh, i) - com).dot(u);
-    zmin = std::min(zmin, z);
-    zmax = std::max(zmax, z);
+  s.long_axis_unique = lam[2] - lam[1] > lam[1] - lam[0];
+  s.profile = profile_along(mesh, membrane, eig.eigenvectors().col(s.long_axis_unique ? 2 : 0));
+  for (int k = 0; k < 3; ++k) {
+    const V3 u = eig.eigenvectors().col(k);
+    const double length = s.profile.length;
+    s.max_crossings = std::max(s.max_crossings, int(axis_hits(mesh, t0, t1, com, u, length).size()));
   }
-  s.axial_extent = zmax - zmin;
-  // where the axis through the centroid pierces a triangle (2D point-in-triangle in the plane
-  // normal to u, then the height along u by barycentric interpolation)
-  const V3 e1 = u.unitOrthogonal(), e2 = u.cross(e1);
-  for (int t = t0; t < t1; ++t) {
-    double px[3], py[3], pz[3];
-    for (int k = 0; k < 3; ++k) {
-      const V3 d = pos(mesh, mesh.triangles[t][k]) - com;
-      px[k] = d.dot(e1); py[k] = d.dot(e2); pz[k] = d.dot(u);
-    }
-    const double det = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
-    if (det == 0) continue;
-    const double l1 = ((0 - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (0 - py[0])) / det;
-    const double l2 = ((px[1] - px[0]) * (0 - py[0]) - (0 - px[0]) * (py[1] - py[0])) / det;
-    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-    s.axis_crossings.push_back(pz[0] + l1 * (pz[1] - pz[0]) + l2 * (pz[2] - pz[0]));
-  }
-  std::sort(s.axis_crossings.begin(), s.axis_crossings.end());
-  s.shape_class = classify(s, long_unique);
+  s.shape_class = classify(s);
   return s;
 }
 }  // namespace mpcflow

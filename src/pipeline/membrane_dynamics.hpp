@@ -65,7 +65,7 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
 
   membrane::TetherParams<Real> tether() const {
     const Real b = Real(m_.bond_length);
-    return {Real(m_.k_b), b * Real(m_.l_min), b * Real(m_.l_c1), b * Real(m_.l_c0), b * Real(m_.l_max)};
+    return {Real(m_.k_b), b * Real(m_.l_min), b * Real(m_.l_c1), b * Real(m_.l_c0), b * Real(m_.l_max), b};
   }
 
   // Adds one term's forces to f and its energies to e (the volume must be current).

@@ -21,7 +21,8 @@ struct RefForces {
   std::vector<Vec> force;
 };
 struct RefTether {
-  double k_b, l_min, l_c1, l_c0, l_max;
+  double k_b, l_min, l_c1, l_c0, l_max;  // absolute lengths
+  double b = 1;                          // length unit: U = k_b f(r / b)
 };
 // Bond (a < b) with c, d such that (a, b, c) and (b, a, d) are triangles.
 struct RefEdge {

@@ -6,19 +6,19 @@
 
 namespace mpcflow::reference {
 namespace {
-// Potentials of PHYSICS.md §4 and their derivatives in r.
+// Potentials of docs/physics.md §6 as functions of r/b, and their derivatives in r.
 double u_rep(double r, const RefTether& p, double& du) {
   du = 0;
   if (r >= p.l_c1) return 0;
-  const double u = p.k_b * std::exp(1.0 / (r - p.l_c1)) / (r - p.l_min);
-  du = u * (-1.0 / ((r - p.l_c1) * (r - p.l_c1)) - 1.0 / (r - p.l_min));
+  const double u = p.k_b * p.b * std::exp(p.b / (r - p.l_c1)) / (r - p.l_min);
+  du = u * (-p.b / ((r - p.l_c1) * (r - p.l_c1)) - 1.0 / (r - p.l_min));
   return u;
 }
 double u_att(double r, const RefTether& p, double& du) {
   du = 0;
   if (r <= p.l_c0) return 0;
-  const double u = p.k_b * std::exp(1.0 / (p.l_c0 - r)) / (p.l_max - r);
-  du = u * (1.0 / ((p.l_c0 - r) * (p.l_c0 - r)) + 1.0 / (p.l_max - r));
+  const double u = p.k_b * p.b * std::exp(p.b / (p.l_c0 - r)) / (p.l_max - r);
+  du = u * (p.b / ((p.l_c0 - r) * (p.l_c0 - r)) + 1.0 / (p.l_max - r));
   return u;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "src/scene/membrane_section.hpp"
+#include <cmath>
 #include <sstream>
 #include "src/scene/toml_reader.hpp"
 
@@ -37,6 +38,15 @@ void parse_membrane_section(TomlReader& in, MembraneSection& m) {
     std::ostringstream os;
     os << "scene keys membrane.l_min < l_c1 < l_c0 < l_max must increase; got " << m.l_min << ", " << m.l_c1 << ", "
        << m.l_c0 << ", " << m.l_max;
+    throw SceneError(os.str());
+  }
+  // V* = V / (4 pi R0^3 / 3) <= 1, R0 = sqrt(A / 4 pi): no closed surface of area A encloses
+  // more than the sphere (a larger target is ramped towards and then tears the mesh)
+  const double v_max = std::pow(m.area, 1.5) / (6.0 * std::sqrt(M_PI));
+  if (m.volume > v_max) {
+    std::ostringstream os;
+    os << "scene key 'membrane.volume' = " << m.volume << " exceeds the sphere volume " << v_max
+       << " of membrane.area = " << m.area << " (reduced volume " << m.volume / v_max << " > 1); allowed: (0, " << v_max << "]";
     throw SceneError(os.str());
   }
   if (m.model == "rbc" && m.k_el <= 0)
