@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <filesystem>
 #include <fstream>
+#include "src/analysis/bending_calibration.hpp"
 #include "src/io/run_output.hpp"
 #include "src/pipeline/run.hpp"
 
@@ -77,8 +78,27 @@ TEST(MembraneScene, PipelineRunsAndWritesOutputs) {
     EXPECT_TRUE(j["membrane"][k].contains("error")) << k;
   }
   EXPECT_TRUE(j["membrane"].contains("shape_class"));
+  // 162 vertices: no measured kappa_eff, only the input kappa
+  EXPECT_EQ(j["membrane"]["kappa"]["value"], s.membrane.kappa);
+  EXPECT_FALSE(j["membrane"]["kappa"].contains("effective"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000000.vtp"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000400.vtp"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_timeseries.csv"));
   std::filesystem::remove_all(dir);
 }
+
+// kappa_eff beside kappa only where measured (docs/physics.md §6): at N = 500 inside the
+// measured kappa range, linear in kappa between the measured points; nowhere else.
+TEST(MembraneScene, EffectiveKappaOnlyWhereMeasured) {
+  const auto at20 = analysis::measured_kappa_ratio(500, 20.0);
+  ASSERT_TRUE(at20.has_value());
+  EXPECT_GT(at20->ratio, 0.5);
+  EXPECT_LT(at20->ratio, 1.0);
+  const auto at30 = analysis::measured_kappa_ratio(500, 30.0);
+  const auto at40 = analysis::measured_kappa_ratio(500, 40.0);
+  ASSERT_TRUE(at30 && at40);
+  EXPECT_NEAR(at30->ratio, 0.5 * (at20->ratio + at40->ratio), 1e-12);
+  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 80.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(501, 20.0).has_value());
+}
+

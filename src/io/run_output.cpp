@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <sstream>
 #include <Kokkos_Core.hpp>
+#include "src/analysis/bending_calibration.hpp"
 #include "src/io/atomic_file.hpp"
 
 namespace mpcflow::io {
@@ -33,6 +34,11 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
                         {"bending_energy", est(x.bending_energy)}, {"shape_class", x.shape_class}};
     o["area"]["target"] = s.membrane.area;
     o["volume"]["target"] = s.membrane.volume;
+    // input kappa, and beside it the rigidity the discretised membrane shows where measured
+    o["kappa"] = {{"value", s.membrane.kappa}};
+    if (const auto r = analysis::measured_kappa_ratio(s.membrane.vertices, s.membrane.kappa))
+      o["kappa"]["effective"] = {{"value", r->ratio * s.membrane.kappa}, {"error", r->error * s.membrane.kappa},
+                                 {"source", "thermal fluctuation spectrum, docs/physics.md section 6"}};
     if (m == 0) j["membrane"] = o;
     else j["membrane_" + std::to_string(m)] = o;
   }
