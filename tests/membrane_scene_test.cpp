@@ -45,7 +45,7 @@ TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
   expect(error_of({"membrane.model=\"gel\""}), {"membrane.model", "gel", "fluid"});
   expect(error_of({"membrane.l_c1=1.2"}), {"l_min < l_c1 < l_c0 < l_max"});
   expect(error_of({"membrane.kapa=3"}), {"membrane.kapa"});
-  // V* > 1: the sphere of area 407 holds 407^1.5 / (6 sqrt(pi)) = 772.06; just below it is allowed
+  // V* > 1: the sphere of area 407 holds 407^1.5 / (6 sqrt(pi)) = 772.09; just below it is allowed
   expect(error_of({"membrane.volume=2000"}), {"membrane.volume", "2000", "772.0", "membrane.area", "407"});
   EXPECT_EQ(error_of({"membrane.volume=772.0"}), "");
   expect(error_of({}, "[membrane]\nkappa = 10\n[solvent]\ndensity = 10\n"), {"coupling"});
@@ -87,18 +87,19 @@ TEST(MembraneScene, PipelineRunsAndWritesOutputs) {
   std::filesystem::remove_all(dir);
 }
 
-// kappa_eff beside kappa only where measured (docs/physics.md §6): at N = 500 inside the
-// measured kappa range, linear in kappa between the measured points; nowhere else.
+// kappa_eff beside kappa only where measured (docs/physics.md §6): at N = 500 and area 407
+// inside the measured kappa range, linear in kappa between the measured points; not at an
+// unmeasured N, kappa or triangle area (N = 500 at area 200: bonds 0.7 a).
 TEST(MembraneScene, EffectiveKappaOnlyWhereMeasured) {
-  const auto at20 = analysis::measured_kappa_ratio(500, 20.0);
+  const auto at20 = analysis::measured_kappa_ratio(500, 407.0, 20.0);
   ASSERT_TRUE(at20.has_value());
   EXPECT_GT(at20->ratio, 0.5);
   EXPECT_LT(at20->ratio, 1.0);
-  const auto at30 = analysis::measured_kappa_ratio(500, 30.0);
-  const auto at40 = analysis::measured_kappa_ratio(500, 40.0);
+  const auto at30 = analysis::measured_kappa_ratio(500, 407.0, 30.0);
+  const auto at40 = analysis::measured_kappa_ratio(500, 407.0, 40.0);
   ASSERT_TRUE(at30 && at40);
   EXPECT_NEAR(at30->ratio, 0.5 * (at20->ratio + at40->ratio), 1e-12);
-  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 80.0).has_value());
-  EXPECT_FALSE(analysis::measured_kappa_ratio(501, 20.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 407.0, 80.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(501, 407.0, 20.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 200.0, 20.0).has_value());
 }
-

@@ -36,7 +36,7 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     o["volume"]["target"] = s.membrane.volume;
     // input kappa, and beside it the rigidity the discretised membrane shows where measured
     o["kappa"] = {{"value", s.membrane.kappa}};
-    if (const auto r = analysis::measured_kappa_ratio(s.membrane.vertices, s.membrane.kappa))
+    if (const auto r = analysis::measured_kappa_ratio(s.membrane.vertices, s.membrane.area, s.membrane.kappa))
       o["kappa"]["effective"] = {{"value", r->ratio * s.membrane.kappa}, {"error", r->error * s.membrane.kappa},
                                  {"source", "thermal fluctuation spectrum, docs/physics.md section 6"}};
     if (m == 0) j["membrane"] = o;
