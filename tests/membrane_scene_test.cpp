@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <filesystem>
 #include <fstream>
+#include "src/analysis/bending_calibration.hpp"
 #include "src/io/run_output.hpp"
 #include "src/pipeline/run.hpp"
 
@@ -44,6 +45,9 @@ TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
   expect(error_of({"membrane.model=\"gel\""}), {"membrane.model", "gel", "fluid"});
   expect(error_of({"membrane.l_c1=1.2"}), {"l_min < l_c1 < l_c0 < l_max"});
   expect(error_of({"membrane.kapa=3"}), {"membrane.kapa"});
+  // V* > 1: the sphere of area 407 holds 407^1.5 / (6 sqrt(pi)) = 772.09; just below it is allowed
+  expect(error_of({"membrane.volume=2000"}), {"membrane.volume", "2000", "772.0", "membrane.area", "407"});
+  EXPECT_EQ(error_of({"membrane.volume=772.0"}), "");
   expect(error_of({}, "[membrane]\nkappa = 10\n[solvent]\ndensity = 10\n"), {"coupling"});
   EXPECT_EQ(error_of({}), "");
 }
@@ -74,8 +78,28 @@ TEST(MembraneScene, PipelineRunsAndWritesOutputs) {
     EXPECT_TRUE(j["membrane"][k].contains("error")) << k;
   }
   EXPECT_TRUE(j["membrane"].contains("shape_class"));
+  // 162 vertices: no measured kappa_eff, only the input kappa
+  EXPECT_EQ(j["membrane"]["kappa"]["value"], s.membrane.kappa);
+  EXPECT_FALSE(j["membrane"]["kappa"].contains("effective"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000000.vtp"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000400.vtp"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_timeseries.csv"));
   std::filesystem::remove_all(dir);
+}
+
+// kappa_eff beside kappa only where measured (docs/physics.md §6): at N = 500 and area 407
+// inside the measured kappa range, linear in kappa between the measured points; not at an
+// unmeasured N, kappa or triangle area (N = 500 at area 200: bonds 0.7 a).
+TEST(MembraneScene, EffectiveKappaOnlyWhereMeasured) {
+  const auto at20 = analysis::measured_kappa_ratio(500, 407.0, 20.0);
+  ASSERT_TRUE(at20.has_value());
+  EXPECT_GT(at20->ratio, 0.5);
+  EXPECT_LT(at20->ratio, 1.0);
+  const auto at30 = analysis::measured_kappa_ratio(500, 407.0, 30.0);
+  const auto at40 = analysis::measured_kappa_ratio(500, 407.0, 40.0);
+  ASSERT_TRUE(at30 && at40);
+  EXPECT_NEAR(at30->ratio, 0.5 * (at20->ratio + at40->ratio), 1e-12);
+  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 407.0, 80.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(501, 407.0, 20.0).has_value());
+  EXPECT_FALSE(analysis::measured_kappa_ratio(500, 200.0, 20.0).has_value());
 }
