@@ -1,7 +1,9 @@
 // Membrane kernels and the full membrane substep at N = 500 (one vesicle) and N = 50,000 (100
-// copies on a grid 14 a apart), float and double. Set-up outside the timed loop, a fence before
-// each stop, manual time, vertices per second as items. MembraneLaunch/empty measures the cost of
-// one kernel launch on a 500-item range (what fusing kernels would save per launch).
+// copies on a grid 14 a apart), float and double, on a static sphere (the whole collision step
+// on a relaxed cell is membrane_step_bench.cpp). Set-up outside the timed loop, a fence before
+// each stop, manual time, vertices per second as items. The force terms are each the whole
+// force launch with that one term on (cell_forces.hpp); all_forces has every term.
+// MembraneLaunch/empty measures the cost of one kernel launch on a 500-item range.
 #include <benchmark/benchmark.h>
 #include <chrono>
 #include <functional>
@@ -58,13 +60,10 @@ template <class Real> void bench_kernel(benchmark::State& st, const std::string&
   auto& s = b.s;
   auto& d = *b.dyn;
   const ExecSpace space;
-  if (what == "tether") timed(st, n, [&] { d.add_term(MembraneTerm::tether, s, s.f, s.energy); });
-  if (what == "bending") timed(st, n, [&] { d.add_term(MembraneTerm::bending, s, s.f, s.energy); });
-  if (what == "area_volume") timed(st, n, [&] {
-      membrane::membrane_volume(space, s.topo, s.x, s.triangle_offset, s.volume);
-      d.add_term(MembraneTerm::area_volume, s, s.f, s.energy);
-    });
-  if (what == "springs") timed(st, n, [&] { d.add_term(MembraneTerm::springs, s, s.f, s.energy); });
+  if (what == "tether") timed(st, n, [&] { d.term_forces(MembraneTerm::tether, s, s.f, s.energy); });
+  if (what == "bending") timed(st, n, [&] { d.term_forces(MembraneTerm::bending, s, s.f, s.energy); });
+  if (what == "area_volume") timed(st, n, [&] { d.term_forces(MembraneTerm::area_volume, s, s.f, s.energy); });
+  if (what == "springs") timed(st, n, [&] { d.term_forces(MembraneTerm::springs, s, s.f, s.energy); });
   if (what == "all_forces") timed(st, n, [&] { d.compute_forces(s); });
   if (what == "kick_drift") {
     const membrane::LangevinParams<Real> p{Real(0.001), Real(10), Real(1), Real(1), 1u, 0u};

@@ -44,13 +44,13 @@ template <class Real, class Space> double kinetic(const MembraneState<Real, Spac
 }
 }  // namespace
 
-template <class Real> class MembraneIntegrator : public ::testing::Test {};
+template <class Real> class MembraneKickDrift : public ::testing::Test {};
 using Reals = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(MembraneIntegrator, Reals);
+TYPED_TEST_SUITE(MembraneKickDrift, Reals);
 
 // Same arithmetic in the same order as the reference: double agrees to 1e-13 relative (the
 // normals are drawn in double in both); float to 1e-5 (float rounding of x, v, f ~ 6e-8 each).
-TYPED_TEST(MembraneIntegrator, KickDriftMatchesReference) {
+TYPED_TEST(MembraneKickDrift, KickDriftMatchesReference) {
   using Real = TypeParam;
   const double tol = std::is_same<Real, double>::value ? 1e-13 : 1e-5;
   const int n = 300;

@@ -82,10 +82,7 @@ template <class Real> struct TermEval {
     s.freeze_spring_network();
   }
   double energy() {
-    Kokkos::deep_copy(s.f, Real(0));
-    Kokkos::deep_copy(s.energy, Real(0));
-    membrane::membrane_volume(ExecSpace(), s.topo, s.x, s.triangle_offset, s.volume);
-    dyn.add_term(term, s, s.f, s.energy);
+    dyn.term_forces(term, s, s.f, s.energy);
     Kokkos::fence();
     return test::sum_host(s.energy);
   }

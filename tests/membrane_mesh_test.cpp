@@ -68,15 +68,18 @@ TEST(MembraneTopology, MatchesReference) {
   std::sort(want.begin(), want.end());
   EXPECT_EQ(got, want);
   // ring slot k of vertex i is triangle (i, nb[k], nb[k+1]) up to rotation
-  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.ring_offset);
+  auto deg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.deg);
   auto ring = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.ring);
   auto rt = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.ring_tri);
+  auto re = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), s.topo.ring_edge);
   for (int i = 0; i < mesh.n_vertices(); ++i)
-    for (int k = off(i); k < off(i + 1); ++k) {
-      const int nxt = ring(k + 1 < off(i + 1) ? k + 1 : off(i));
-      auto t = mesh.triangles[rt(k)];
+    for (int k = 0; k < deg(i); ++k) {
+      const int nxt = ring(i, (k + 1) % deg(i));
+      auto t = mesh.triangles[rt(i, k)];
       while (t[0] != i) std::rotate(t.begin(), t.begin() + 1, t.end());
-      EXPECT_EQ(t[1], ring(k));
+      EXPECT_EQ(t[1], ring(i, k));
       EXPECT_EQ(t[2], nxt);
+      // slot k's bond is the edge {i, ring(i, k)}
+      EXPECT_EQ(std::minmax(edges(re(i, k), 0), edges(re(i, k), 1)), std::minmax(i, ring(i, k)));
     }
 }

@@ -118,7 +118,7 @@ TEST(PhysicsMembraneStiff, StiffRbcStableAtSceneTimeStep) {
   EXPECT_NEAR(sh.area, 996 * 0.41, 0.01 * 996 * 0.41);
   Vec3View<double, test::PhysicsSpace> f("f", s.n_vertices());
   View1<double, test::PhysicsSpace> e("e", s.n_vertices());
-  dyn.add_term(MembraneTerm::springs, s, f, e);
+  dyn.term_forces(MembraneTerm::springs, s, f, e);
   const double sigma = test::sum_host(e) / sh.area, radius = std::sqrt(sh.area / (4 * M_PI));
   const double predicted = 2 * sigma / (radius * model.k_V);
   std::printf("[stiff] V0 - V = %.2f, Laplace prediction 2 sigma / (R k_V) = %.2f\n", v0 - sh.volume, predicted);

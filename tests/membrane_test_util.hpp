@@ -45,6 +45,16 @@ inline PaperSphere paper_sphere(int n) {
   return p;
 }
 
+// Soft area, bending and tether terms on a bond-1 mesh with a long tether limit, so that a good
+// fraction of flips is accepted (with the production parameters nearly all are rejected at
+// rest: the new diagonal of a near-equilateral quad is ~sqrt(3) b).
+inline MembraneModel soft_model(double l_c1, double l_c0, uint64_t seed) {
+  MembraneModel m;
+  m.k_S = 20; m.kappa = 5; m.k_b = 1; m.S0 = 0.43; m.bond_length = 1.0;
+  m.l_min = 0.6; m.l_c1 = l_c1; m.l_c0 = l_c0; m.l_max = 1.9; m.seed = seed;
+  return m;
+}
+
 inline reference::RefMesh to_ref(const MembraneMesh& m) {
   return {m.x, m.triangles, m.vertex_offset, m.triangle_offset};
 }

@@ -5,19 +5,13 @@
 //   membrane's first vertex, which leaves V unchanged on a closed surface and keeps float
 //   precision far from the origin), dV/dr_i = (1/6) sum_{t=(i,a,b)} (r_a - r_i) x (r_b - r_i)
 //   (the r_i terms telescope to zero around a closed ring).
-// Kernels:
+// The forces are computed in the membrane force pass (cell_forces.hpp); this file keeps
 //   membrane_volume: one thread per membrane, a serial sum over its triangles in index order
-//                    (deterministic for any thread count); reads 9 reals per triangle.
-//   area_volume_force: one thread per vertex, a gather over its deg incident triangles
-//                    (2 ring neighbours' positions each); writes 3 force components, 1 energy.
-// Energies: a third of each triangle's U_S to each corner; U_V of membrane m to its first vertex.
+//                    (deterministic for any thread count); reads 9 reals per triangle; for the
+//                    flip sweep and the volume ramp, which need V between force passes.
 #include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
-template <class Real> struct AreaVolumeParams {
-  Real k_S, S0, k_V;
-};
-
 template <class Real, class Space>
 void membrane_volume(const Space& space, const MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
                      const View1<int, Space>& triangle_offset, const View1<Real, Space>& volume) {
@@ -34,32 +28,4 @@ void membrane_volume(const Space& space, const MeshTopology<Space>& topo, const 
       });
 }
 
-template <class Real, class Space>
-void area_volume_force(const Space& space, const MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
-                       const View1<int, Space>& membrane_id, const View1<int, Space>& vertex_offset,
-                       const View1<Real, Space>& volume, const View1<Real, Space>& volume0,
-                       const Vec3View<Real, Space>& f, const View1<Real, Space>& e, AreaVolumeParams<Real> p) {
-  const int n = int(x.extent(0));
-  const auto ring_offset = topo.ring_offset, ring = topo.ring;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::area_volume_force"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-        const int off = ring_offset(i), deg = ring_offset(i + 1) - off, m = membrane_id(i);
-        const Real dv = volume(m) - volume0(m);
-        const Vec3<Real> xi = load3(x, i);
-        Vec3<Real> fi{0, 0, 0}, gv{0, 0, 0};
-        Real ei = i == vertex_offset(m) ? Real(0.5) * p.k_V * dv * dv : Real(0);
-        for (int k = 0; k < deg; ++k) {
-          const Vec3<Real> ra = load3(x, ring(off + k)) - xi, rb = load3(x, ring(off + (k + 1) % deg)) - xi;
-          const Vec3<Real> nrm = cross(ra, rb);
-          const Real two_s = norm(nrm), ds = Real(0.5) * two_s - p.S0;
-          // dS/dr_i = (1/2)(r_a - r_b) x n_hat
-          fi -= (p.k_S * ds * Real(0.5) / two_s) * cross(ra - rb, nrm);
-          ei += p.k_S * ds * ds / Real(6);
-          gv += cross(ra, rb);
-        }
-        fi -= (p.k_V * dv / Real(6)) * gv;
-        f(i, 0) += fi.x; f(i, 1) += fi.y; f(i, 2) += fi.z;
-        e(i) += ei;
-      });
-}
 }  // namespace mpcflow::membrane

@@ -7,10 +7,9 @@
 // contributes  g dc/dr + direct terms on p and q,
 //   g = (A_p - A_q).(r_p - r_q)/2 - (B_p + B_q) r_pq^2 / 8,
 //   d/dr_p: c [(A_p - A_q)/2 - (B_p + B_q)(r_p - r_q)/4],  d/dr_q: minus that.
-// Two kernels, both one thread per vertex, gathers only:
-//   bending_curvature: reads the vertex and its ring (deg positions), writes A_i, B_i, e(i) += E_i;
-//   bending_force:     per incident triangle, the three angles' contributions to this vertex;
-//                      reads 2 ring neighbours' positions and A, B per triangle, writes 3 floats.
+// The device helpers here (cotangents and their gradients, the curvature of one ring) serve the
+// membrane force pass (cell_forces.hpp, which stores the cotangents per triangle once) and the
+// flip energy (bond_flip.hpp, rings edited in registers).
 #include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
@@ -47,58 +46,4 @@ KOKKOS_INLINE_FUNCTION Real vertex_curvature(const XV& x, int i, const int* nb, 
   return norm2(L) / sigma;
 }
 
-template <class Real, class Space>
-void bending_curvature(const Space& space, const MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
-                       const Vec3View<Real, Space>& A, const View1<Real, Space>& B, const View1<Real, Space>& e,
-                       Real kappa) {
-  const int n = int(x.extent(0));
-  const auto ring_offset = topo.ring_offset, ring = topo.ring;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::bending_curvature"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-        int nb[kMaxRing];
-        const int off = ring_offset(i), deg = ring_offset(i + 1) - off;
-        for (int k = 0; k < deg; ++k) nb[k] = ring(off + k);
-        Vec3<Real> L;
-        Real sigma;
-        const Real l2s = vertex_curvature(x, i, nb, deg, L, sigma);
-        store3(A, i, (kappa / sigma) * L);
-        B(i) = Real(0.5) * kappa * l2s / sigma;
-        e(i) += Real(0.5) * kappa * l2s;
-      });
-}
-
-template <class Real, class Space>
-void bending_force(const Space& space, const MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
-                   const Vec3View<Real, Space>& A, const View1<Real, Space>& B, const Vec3View<Real, Space>& f) {
-  const int n = int(x.extent(0));
-  const auto ring_offset = topo.ring_offset, ring = topo.ring;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::bending_force"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int v) {
-        const int off = ring_offset(v), deg = ring_offset(v + 1) - off;
-        const Vec3<Real> xv = load3(x, v), Av = load3(A, v);
-        const Real Bv = B(v);
-        // g of the bond pq (see the header).
-        auto g_of = [](Vec3<Real> xp, Vec3<Real> xq, Vec3<Real> Ap, Vec3<Real> Aq, Real Bp, Real Bq) {
-          const Vec3<Real> d = xp - xq;
-          return Real(0.5) * dot(Ap - Aq, d) - Real(0.125) * (Bp + Bq) * norm2(d);
-        };
-        Vec3<Real> grad{0, 0, 0};
-        for (int k = 0; k < deg; ++k) {
-          const int a = ring(off + k), b = ring(off + (k + 1) % deg);
-          const Vec3<Real> xa = load3(x, a), xb = load3(x, b), Aa = load3(A, a), Ab = load3(A, b);
-          const Real Ba = B(a), Bb = B(b);
-          Vec3<Real> gp, gq;
-          // angle at v, opposite bond ab: v enters only through the cotangent
-          cot_angle(xv, xa, xb, gp, gq);
-          grad -= g_of(xa, xb, Aa, Ab, Ba, Bb) * (gp + gq);
-          // angle at a, opposite bond vb: v is p
-          const Real ca = cot_angle(xa, xv, xb, gp, gq);
-          grad += g_of(xv, xb, Av, Ab, Bv, Bb) * gp + ca * (Real(0.5) * (Av - Ab) - Real(0.25) * (Bv + Bb) * (xv - xb));
-          // angle at b, opposite bond va: v is p
-          const Real cb = cot_angle(xb, xv, xa, gp, gq);
-          grad += g_of(xv, xa, Av, Aa, Bv, Ba) * gp + cb * (Real(0.5) * (Av - Aa) - Real(0.25) * (Bv + Ba) * (xv - xa));
-        }
-        f(v, 0) -= grad.x; f(v, 1) -= grad.y; f(v, 2) -= grad.z;
-      });
-}
 }  // namespace mpcflow::membrane

@@ -1,23 +1,28 @@
 #pragma once
-// Parallel bond flips (PHYSICS.md §4). Bond ab with triangles (a, b, c), (b, a, d) is replaced
-// by cd with triangles (a, d, c), (d, b, c) and accepted with min(1, exp(-dU/kBT)).
-// Conflict-free set: every bond draws a priority from the counter-based RNG keyed by
-// (seed, sweep, min(a,b), max(a,b)); a bond is proposed only if it beats every bond whose quad
-// shares a vertex with its own quad. Proposed bonds thus have disjoint quads: their energy
-// changes are independent (the rings, hence bending energies, of other vertices are untouched)
-// except through the global volume, which each flip evaluates against the sweep's V.
+// Parallel bond flips (docs/physics.md §6). Bond ab with triangles (a, b, c), (b, a, d) is
+// replaced by cd with triangles (a, d, c), (d, b, c) and accepted with min(1, exp(-dU/kBT)).
+// Conflict-free set: every bond has one priority per sweep, the first Philox word keyed by
+// (seed, sweep, min(a,b), max(a,b)) (ties by the pair id); a bond is proposed only if it beats
+// every bond whose quad shares a vertex with its own quad. Proposed bonds thus have disjoint
+// quads: their energy changes are independent (the rings, hence bending energies, of other
+// vertices are untouched) except through the global volume, which each flip evaluates against
+// the sweep's V, and each accepted flip patches its own four rings and five edges in place.
 // The set depends only on the seed and the mesh, so it is the same on every backend.
 // Rules: deg(a), deg(b) > deg_min; deg(c), deg(d) < deg_max; cd is not already a bond; the
-// new bond is shorter than the tether limit l_max; the new triangles do not fold
-// (their normals have a positive dot product).
+// new bond is shorter than the tether limit l_max; the new triangles do not fold (their
+// normals have a positive dot product); sigma_i > 0 on the new rings of a, b, c, d (the
+// bending energy |L|^2/sigma is meaningless otherwise); a finite dU (a NaN dU fails
+// "dU <= 0 or u < exp(-dU)" and is rejected); and the pipeline's veto (e.g. a solvent particle
+// inside the tetrahedron abcd, which the flip would move through the membrane).
 // dU = bending (vertices a, b, c, d with old and new rings) + tether attraction (new minus old
 // bond; repulsion acts on all pairs and is unchanged) + area (two triangles) + volume.
 // Kernels:
-//   flip_winner: one thread per vertex; priorities of its 2 deg quad-incident bonds (Philox);
-//                writes one int64.
-//   flip_attempt: one thread per bond; reads 4 winners, the 4 rings and ~40 positions for a
-//                proposed bond; writes 2 triangles on acceptance; reduces the accepted count.
-// The caller rebuilds the topology afterwards (topology_rebuild.hpp).
+//   flip_priority: one thread per bond, one Philox block; writes one uint32.
+//   flip_winner:   one thread per vertex; the priorities of its 2 deg quad-incident bonds
+//                  (ring_edge, tri_edge); writes one int64.
+//   flip_attempt:  one thread per bond; reads 4 winners, the 4 rings and ~40 positions for a
+//                  proposed bond; on acceptance writes 2 triangles, 4 rings, 5 edges, and marks
+//                  the membrane's forces stale; counts into 4 ints (atomics).
 #include <cstdint>
 #include "kernels/common/rng.hpp"
 #include "kernels/membrane/bending_force.hpp"
@@ -32,7 +37,7 @@ template <class Real> struct FlipParams {
   int deg_min, deg_max;
 };
 
-// Priority of bond (u, w): first Philox word keyed by (sweep, min, max); ties broken by the pair id.
+// The draw of bond (u, w): word 0 its priority, word 1 its Metropolis uniform.
 KOKKOS_INLINE_FUNCTION Philox4x32 flip_draw(uint64_t seed, uint32_t sweep, int u, int w) {
   const int lo = u < w ? u : w, hi = u < w ? w : u;
   return Philox4x32::generate(seed, uint32_t(RngPurpose::bond_flip), sweep, uint32_t(lo), uint32_t(hi));
@@ -45,13 +50,48 @@ KOKKOS_INLINE_FUNCTION int64_t pair_id(int u, int w, int n) {
 template <class Space>
 KOKKOS_INLINE_FUNCTION int edited_ring(const MeshTopology<Space>& topo, int i, int drop, int after, int ins, int* nb) {
   int deg = 0;
-  for (int s = topo.ring_offset(i); s < topo.ring_offset(i + 1); ++s) {
-    const int j = topo.ring(s);
+  for (int k = 0; k < topo.deg(i); ++k) {
+    const int j = topo.ring(i, k);
     if (j == drop) continue;
     nb[deg++] = j;
     if (j == after) nb[deg++] = ins;
   }
   return deg;
+}
+template <class Space> KOKKOS_INLINE_FUNCTION int ring_slot(const MeshTopology<Space>& topo, int i, int j) {
+  for (int k = 0; k < topo.deg(i); ++k)
+    if (topo.ring(i, k) == j) return k;
+  return -1;
+}
+// Ring edits of a flip: remove slot k of vertex i, or insert (j, tri, edge) after slot k.
+template <class Space> KOKKOS_INLINE_FUNCTION void ring_remove(const MeshTopology<Space>& topo, int i, int k) {
+  const int d = topo.deg(i);
+  for (int q = k; q + 1 < d; ++q) {
+    topo.ring(i, q) = topo.ring(i, q + 1);
+    topo.ring_tri(i, q) = topo.ring_tri(i, q + 1);
+    topo.ring_edge(i, q) = topo.ring_edge(i, q + 1);
+  }
+  topo.deg(i) = d - 1;
+}
+template <class Space>
+KOKKOS_INLINE_FUNCTION void ring_insert(const MeshTopology<Space>& topo, int i, int k, int j, int tri, int edge) {
+  const int d = topo.deg(i);
+  for (int q = d; q > k + 1; --q) {
+    topo.ring(i, q) = topo.ring(i, q - 1);
+    topo.ring_tri(i, q) = topo.ring_tri(i, q - 1);
+    topo.ring_edge(i, q) = topo.ring_edge(i, q - 1);
+  }
+  topo.ring(i, k + 1) = j;
+  topo.ring_tri(i, k + 1) = tri;
+  topo.ring_edge(i, k + 1) = edge;
+  topo.deg(i) = d + 1;
+}
+// Edge e now borders triangle tri through its directed side from -> to, opposite vertex opp.
+template <class Space>
+KOKKOS_INLINE_FUNCTION void set_edge_side(const MeshTopology<Space>& topo, int e, int from, int opp, int tri) {
+  const int side = topo.edges(e, 0) == from ? 0 : 1;
+  topo.edges(e, 2 + side) = opp;
+  topo.edge_tri(e, side) = tri;
 }
 
 template <class Real> KOKKOS_INLINE_FUNCTION Real tri_area_energy(Vec3<Real> a, Vec3<Real> b, Vec3<Real> c, Real k_S, Real S0) {
@@ -60,46 +100,74 @@ template <class Real> KOKKOS_INLINE_FUNCTION Real tri_area_energy(Vec3<Real> a, 
 }
 
 struct FlipCount {
-  int proposed = 0, accepted = 0;
+  int proposed = 0, accepted = 0, rejected_sigma = 0, rejected_nonfinite = 0;
+};
+// No veto: every flip the energy accepts is made.
+struct NoFlipVeto {
+  KOKKOS_INLINE_FUNCTION bool operator()(int /*edge*/, int /*a*/, int /*b*/, int /*c*/, int /*d*/) const { return false; }
+};
+// A per-edge mask: mask(e) != 0 vetoes flipping edge e this sweep.
+template <class Space> struct EdgeMaskVeto {
+  View1<const int, Space> mask;
+  KOKKOS_INLINE_FUNCTION bool operator()(int e, int, int, int, int) const { return mask(e) != 0; }
 };
 
-template <class Real, class Space>
-FlipCount bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const Vec3View<Real, Space>& x,
+template <class Space> struct FlipScratch {
+  View1<uint32_t, Space> priority;  // per edge
+  View1<int64_t, Space> winner;     // per vertex
+  Kokkos::View<int[4], typename Space::memory_space> count;
+  FlipScratch() = default;
+  FlipScratch(int n_vertices, int n_edges)
+      : priority("membrane::flip_priority", n_edges), winner("membrane::flip_winner", n_vertices),
+        count("membrane::flip_count") {}
+};
+
+template <class Real, class Space, class Veto = NoFlipVeto>
+FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, const Vec3View<Real, Space>& x,
                           const View1<int, Space>& membrane_id, const View1<Real, Space>& volume,
-                          const View1<Real, Space>& volume0, const View1<int64_t, Space>& winner,
-                          FlipParams<Real> p) {
-  const int n = int(x.extent(0)), ne = topo.n_edges();
-  const auto t = topo;
+                          const View1<Real, Space>& volume0, const View1<int, Space>& stale,
+                          const FlipScratch<Space>& fs, FlipParams<Real> p, Veto veto = Veto()) {
+  const int n = int(x.extent(0)), ne = t.n_edges();
+  const auto prio = fs.priority;
+  const auto winner = fs.winner;
+  const auto count = fs.count;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("membrane::flip_priority"), Kokkos::RangePolicy<Space>(space, 0, ne),
+      KOKKOS_LAMBDA(int e) { prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0]; });
   Kokkos::parallel_for(
       MPCFLOW_LABEL("membrane::flip_winner"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int v) {
-        const int off = t.ring_offset(v), deg = t.ring_offset(v + 1) - off;
+        const int deg = t.deg(v);
         uint32_t best_w = 0;
         int64_t best_id = -1;
-        auto consider = [&](int u, int w) {
-          const uint32_t pw = flip_draw(p.seed, p.sweep, u, w).v[0];
+        // branch-free maximum of (priority, pair id): the comparisons are coin flips
+        auto consider = [&](int u, int w, int e) {
+          const uint32_t pw = prio(e);
           const int64_t id = pair_id(u, w, n);
-          if (best_id < 0 || pw > best_w || (pw == best_w && id > best_id)) { best_w = pw; best_id = id; }
+          const bool better = (pw > best_w) | ((pw == best_w) & (id > best_id));
+          best_w = better ? pw : best_w;
+          best_id = better ? id : best_id;
         };
         for (int k = 0; k < deg; ++k) {
-          consider(v, t.ring(off + k));                             // v is an end
-          consider(t.ring(off + k), t.ring(off + (k + 1) % deg));  // v is opposite
+          const int u = t.ring(v, k), w = t.ring(v, (k + 1) % deg), tr = t.ring_tri(v, k);
+          consider(v, u, t.ring_edge(v, k));  // v is an end
+          // v is opposite: the side (corner + 1, corner + 2) of triangle (v, u, w)
+          consider(u, w, t.tri_edge(tr, (corner_of(t.triangles, tr, v) + 1) % 3));
         }
         winner(v) = best_id;
       });
-  // One integer sum carries both counts: proposals in the high 32 bits, acceptances in the low.
-  int64_t packed = 0;
-  Kokkos::parallel_reduce(
-      MPCFLOW_LABEL("membrane::flip_attempt"), Kokkos::RangePolicy<Space>(space, 0, ne),
-      KOKKOS_LAMBDA(int e, int64_t& acc) {
-        const int a = t.edges(e, 0), b = t.edges(e, 1), c = t.edges(e, 2), d = t.edges(e, 3);
+  Kokkos::deep_copy(space, count, 0);
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("membrane::flip_attempt"), Kokkos::RangePolicy<Space>(space, 0, ne), KOKKOS_LAMBDA(int e) {
+        // the ends first: they never change in this sweep, and a bond bordering a proposed quad
+        // loses at one of them, so it does not read the fields that flip is rewriting
+        const int a = t.edges(e, 0), b = t.edges(e, 1);
         const int64_t id = pair_id(a, b, n);
-        if (winner(a) != id || winner(b) != id || winner(c) != id || winner(d) != id) return;
-        acc += int64_t(1) << 32;
-        if (t.degree(a) <= p.deg_min || t.degree(b) <= p.deg_min || t.degree(c) >= p.deg_max ||
-            t.degree(d) >= p.deg_max)
-          return;
-        for (int s = t.ring_offset(c); s < t.ring_offset(c + 1); ++s)
-          if (t.ring(s) == d) return;
+        if (winner(a) != id || winner(b) != id) return;
+        const int c = t.edges(e, 2), d = t.edges(e, 3);
+        if (winner(c) != id || winner(d) != id) return;
+        Kokkos::atomic_add(&count(0), 1);
+        if (t.deg(a) <= p.deg_min || t.deg(b) <= p.deg_min || t.deg(c) >= p.deg_max || t.deg(d) >= p.deg_max) return;
+        if (ring_slot(t, c, d) >= 0) return;
         const Vec3<Real> xa = load3(x, a), xb = load3(x, b), xc = load3(x, c), xd = load3(x, d);
         const Real l_new = norm(xc - xd);
         if (l_new >= p.tether.l_max) return;
@@ -115,7 +183,9 @@ FlipCount bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const V
           const int d0 = edited_ring(t, quad[q], -1, -1, -1, nb);
           const Real e0 = vertex_curvature(x, quad[q], nb, d0, L, sigma);
           const int d1 = edited_ring(t, quad[q], drop[q], after[q], ins[q], nb);
-          du += Real(0.5) * p.kappa * (vertex_curvature(x, quad[q], nb, d1, L, sigma) - e0);
+          const Real e1 = vertex_curvature(x, quad[q], nb, d1, L, sigma);
+          if (!(sigma > Real(0))) { Kokkos::atomic_add(&count(2), 1); return; }
+          du += Real(0.5) * p.kappa * (e1 - e0);
         }
         Real u_new, u_old, dudr;
         p.tether.attraction(l_new, u_new, dudr);
@@ -127,18 +197,41 @@ FlipCount bond_flip_sweep(const Space& space, MeshTopology<Space>& topo, const V
         const Real dv = -dot(xb - xc, cross(xa - xc, xd - xc)) / Real(6);
         const int m = membrane_id(a);
         du += p.k_V * (volume(m) - volume0(m)) * dv + Real(0.5) * p.k_V * dv * dv;
+        if (!finite(du)) { Kokkos::atomic_add(&count(3), 1); return; }
         const Philox4x32 r = flip_draw(p.seed, p.sweep, a, b);
         const Real u = Real((double(r.v[1]) + 0.5) * 2.3283064365386963e-10);
-        if (du > Real(0) && u >= math::exp(-du / p.kBT)) return;
+        if (!(du <= Real(0) || u < math::exp(-du / p.kBT))) return;
+        if (veto(e, a, b, c, d)) return;
+        // patch: triangles t0 = (a, d, c), t1 = (d, b, c); rings; the bond itself and its four
+        // neighbours (their sides facing the quad)
         const int t0 = t.edge_tri(e, 0), t1 = t.edge_tri(e, 1);
         t.triangles(t0, 0) = a; t.triangles(t0, 1) = d; t.triangles(t0, 2) = c;
         t.triangles(t1, 0) = d; t.triangles(t1, 1) = b; t.triangles(t1, 2) = c;
-        ++acc;
-      },
-      packed);
+        const int sa_c = ring_slot(t, a, c), sa_d = ring_slot(t, a, d), sb_c = ring_slot(t, b, c), sb_d = ring_slot(t, b, d);
+        const int e_ac = t.ring_edge(a, sa_c), e_ad = t.ring_edge(a, sa_d);
+        const int e_bc = t.ring_edge(b, sb_c), e_bd = t.ring_edge(b, sb_d);
+        t.ring_tri(a, sa_d) = t0;
+        ring_remove(t, a, ring_slot(t, a, b));
+        t.ring_tri(b, sb_c) = t1;
+        ring_remove(t, b, ring_slot(t, b, a));
+        ring_insert(t, c, ring_slot(t, c, a), d, t1, e);
+        ring_insert(t, d, ring_slot(t, d, b), c, t0, e);
+        set_edge_side(t, e_ad, a, c, t0);
+        set_edge_side(t, e_ac, c, d, t0);
+        set_edge_side(t, e_bd, d, c, t1);
+        set_edge_side(t, e_bc, b, d, t1);
+        t.tri_edge(t0, 0) = e_ad; t.tri_edge(t0, 1) = e; t.tri_edge(t0, 2) = e_ac;
+        t.tri_edge(t1, 0) = e_bd; t.tri_edge(t1, 1) = e_bc; t.tri_edge(t1, 2) = e;
+        const bool c_lo = c < d;
+        t.edges(e, 0) = c_lo ? c : d; t.edges(e, 1) = c_lo ? d : c;
+        t.edges(e, 2) = c_lo ? b : a; t.edges(e, 3) = c_lo ? a : b;
+        t.edge_tri(e, 0) = c_lo ? t1 : t0; t.edge_tri(e, 1) = c_lo ? t0 : t1;
+        Kokkos::atomic_fetch_max(&stale(m), 1);
+        Kokkos::atomic_add(&count(1), 1);
+      });
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), count);
   FlipCount out;
-  out.proposed = int(packed >> 32);
-  out.accepted = int(packed & 0xffffffff);
+  out.proposed = h(0); out.accepted = h(1); out.rejected_sigma = h(2); out.rejected_nonfinite = h(3);
   return out;
 }
 }  // namespace mpcflow::membrane

@@ -18,13 +18,13 @@ int stability_check(const Space& space, const MeshTopology<Space>& topo, const V
                     const Vec3View<Real, Space>& v, const Vec3View<Real, Space>& f, Real dt, Real max_step,
                     Real l_min, Real l_max, Instability& reason) {
   const int n = int(x.extent(0));
-  const auto ring_offset = topo.ring_offset, ring = topo.ring;
+  const auto t = topo;
   auto classify = KOKKOS_LAMBDA(int i) {
     const Vec3<Real> xi = load3(x, i), vi = load3(v, i), fi = load3(f, i);
     if (!finite(norm2(xi)) || !finite(norm2(vi)) || !finite(norm2(fi))) return int(Instability::not_finite);
     if (norm(vi) * dt > max_step) return int(Instability::large_step);
-    for (int s = ring_offset(i); s < ring_offset(i + 1); ++s) {
-      const Real r = norm(xi - load3(x, ring(s)));
+    for (int k = 0; k < t.deg(i); ++k) {
+      const Real r = norm(xi - load3(x, t.ring(i, k)));
       if (r <= l_min) return int(Instability::bond_short);
       if (r >= l_max) return int(Instability::bond_long);
     }

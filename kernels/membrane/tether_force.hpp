@@ -3,12 +3,8 @@
 //   U_rep(r) = k_b exp(1/(r - l_c1)) / (r - l_min)   for r < l_c1, every vertex pair;
 //   U_att(r) = k_b exp(1/(l_c0 - r)) / (l_max - r)   for r > l_c0, bonded pairs only.
 // Force on i: -sum_j U'(r_ij) (r_i - r_j)/r_ij, a gather over the ring (bonds) and over the
-// hashed cells (all pairs), so each pair is evaluated twice, once per end, with no atomics.
-// Energy: half of every pair term is added to each end, e(i) += .
-// Thread mapping: one thread per vertex. Traffic per vertex: its position, its deg ring
-// neighbours and ~27 cells' members (positions), 3 force components and 1 energy written.
+// neighbour list (all pairs of the membrane), in the membrane force pass (cell_forces.hpp).
 #include "kernels/membrane/topology_rebuild.hpp"
-#include "kernels/membrane/vertex_cells.hpp"
 
 namespace mpcflow::membrane {
 template <class Real> struct TetherParams {
@@ -32,31 +28,4 @@ template <class Real> struct TetherParams {
   }
 };
 
-template <class Real, class Space>
-void tether_force(const Space& space, const MeshTopology<Space>& topo, const VertexCells<Real, Space>& cells,
-                  const Vec3View<Real, Space>& x, const Vec3View<Real, Space>& f, const View1<Real, Space>& e,
-                  TetherParams<Real> p) {
-  const int n = int(x.extent(0));
-  const auto ring_offset = topo.ring_offset, ring = topo.ring;
-  const auto c = cells;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::tether_force"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-        const Vec3<Real> xi = load3(x, i);
-        Vec3<Real> fi{0, 0, 0};
-        Real ei = 0;
-        auto add = [&](int j, bool bonded) {
-          const Vec3<Real> d = xi - load3(x, j);
-          const Real r = norm(d);
-          Real u, du;
-          if (bonded) p.attraction(r, u, du);
-          else p.repulsion(r, u, du);
-          fi -= (du / r) * d;
-          ei += Real(0.5) * u;
-        };
-        for (int s = ring_offset(i); s < ring_offset(i + 1); ++s) add(ring(s), true);
-        for_each_nearby(c, x, xi, i, [&](int j) { add(j, false); });
-        f(i, 0) += fi.x; f(i, 1) += fi.y; f(i, 2) += fi.z;
-        e(i) += ei;
-      });
-}
 }  // namespace mpcflow::membrane

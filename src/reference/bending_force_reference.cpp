@@ -70,4 +70,16 @@ RefForces bending_force_reference(const RefMesh& m, double kappa) {
     }
   return out;
 }
+std::vector<double> vertex_sigma_reference(const RefMesh& m) {
+  std::vector<double> sigma(m.x.size(), 0.0);
+  for (const auto& t : m.tri)
+    for (int k = 0; k < 3; ++k) {
+      const int s = t[k], p = t[(k + 1) % 3], q = t[(k + 2) % 3];
+      const double c = corner(m.x[s], m.x[p], m.x[q]).cot;
+      const Vec d = sub(m.x[p], m.x[q]);
+      sigma[p] += c / 8 * dot(d, d);
+      sigma[q] += c / 8 * dot(d, d);
+    }
+  return sigma;
+}
 }  // namespace mpcflow::reference

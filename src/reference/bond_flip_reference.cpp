@@ -63,9 +63,12 @@ int bond_flip_reference(RefMesh& m, const RefFlipParams& p) {
     };
     const Vec n0 = normal(trial.tri[e.t0]), n1 = normal(trial.tri[e.t1]);
     if (n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2] <= 0) continue;
+    const std::vector<double> sigma = vertex_sigma_reference(trial);
+    if (!(sigma[e.a] > 0 && sigma[e.b] > 0 && sigma[e.c] > 0 && sigma[e.d] > 0)) continue;
     const double du = energy(trial, p) - e0;
+    if (!std::isfinite(du)) continue;
     const double u = (double(draw(p, e.a, e.b)[1]) + 0.5) / 4294967296.0;
-    if (du > 0 && u >= std::exp(-du / p.kBT)) continue;
+    if (!(du <= 0 || u < std::exp(-du / p.kBT))) continue;
     writes.push_back({e.t0, trial.tri[e.t0]});
     writes.push_back({e.t1, trial.tri[e.t1]});
   }

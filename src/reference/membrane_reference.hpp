@@ -46,7 +46,8 @@ struct RefFlipParams {
   std::vector<double> V0;
 };
 // One sweep; proposals decided against the mesh at the start of the sweep, dU from the full
-// energy (bending + tether + area + volume) of the mesh with and without that one flip.
+// energy (bending + tether + area + volume) of the mesh with and without that one flip. A flip
+// that leaves sigma_i <= 0 at one of its four vertices, or whose dU is not finite, is rejected.
 int bond_flip_reference(RefMesh& m, const RefFlipParams& p);
 
 // BAOAB first half (kick, drift, optional Ornstein–Uhlenbeck, drift) on positions/velocities.
@@ -57,7 +58,19 @@ void kick_drift_reference(std::vector<Vec>& x, std::vector<Vec>& v, const std::v
 // (l_min, l_max); x.size() if none.
 int stability_check_reference(const RefMesh& m, const std::vector<Vec>& v, const std::vector<Vec>& f, double dt,
                               double max_step, double l_min, double l_max);
-// For each vertex, the other vertices in its own and the 26 neighbouring cells of size h, in
-// increasing index (the candidates of the excluded-volume search, kernels/membrane/vertex_cells.hpp).
-std::vector<std::vector<int>> vertex_cell_neighbours_reference(const std::vector<std::array<double, 3>>& x, double h);
+// For each vertex, the other vertices of its own membrane closer than cutoff, in increasing
+// index (the excluded-volume neighbour list, kernels/membrane/cell_forces.hpp).
+std::vector<std::vector<int>> neighbour_list_reference(const RefMesh& m, double cutoff);
+// sigma_i = (1/4) sum_j w_ij r_ij^2 of every vertex (the Gompper–Kroll vertex area).
+std::vector<double> vertex_sigma_reference(const RefMesh& m);
+// One closed velocity Verlet substep (gamma = 0): v += (dt/2m) f(x); x += dt v; v += (dt/2m) f(x),
+// f the sum of the tether, bending and area/volume references (and the springs if given).
+struct RefModel {
+  RefTether tether;
+  double kappa, k_S, S0, k_V, k_el;
+  std::vector<double> V0;
+  std::vector<std::array<int, 2>> springs;
+};
+RefForces membrane_force_reference(const RefMesh& m, const RefModel& p);
+void velocity_verlet_substep_reference(RefMesh& m, std::vector<Vec>& v, const RefModel& p, double dt, double mass);
 }  // namespace mpcflow::reference

@@ -30,8 +30,13 @@ RefForces tether_force_reference(const RefMesh& m, const RefTether& p) {
     for (int k = 0; k < 3; ++k) bonds.insert(std::minmax(t[k], t[(k + 1) % 3]));
   RefForces out;
   out.force.assign(n, {0, 0, 0});
+  // pairs within one membrane (membranes do not see each other's excluded volume)
+  std::vector<int> membrane(n, 0);
+  for (size_t k = 0; k + 1 < m.vertex_offset.size(); ++k)
+    for (int i = m.vertex_offset[k]; i < m.vertex_offset[k + 1]; ++i) membrane[i] = int(k);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
+      if (membrane[i] != membrane[j]) continue;
       Vec d;
       for (int c = 0; c < 3; ++c) d[c] = m.x[i][c] - m.x[j][c];
       const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace mpcflow {
 namespace {
@@ -182,6 +183,26 @@ void check_closed_surface(const MembraneMesh& mesh) {
     const long ne = long(directed.size()) / 2;
     if (nv - ne + nf != 2)
       throw std::runtime_error("mesh: Euler characteristic " + std::to_string(nv - ne + nf) + " != 2");
+  }
+}
+void unwrap_periodic_z(MembraneMesh& mesh, double box_z) {
+  const int n = mesh.n_vertices();
+  std::vector<std::vector<int>> nb(n);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) nb[t[k]].push_back(t[(k + 1) % 3]);
+  std::vector<char> placed(n, 0);
+  for (int m = 0; m < mesh.n_membranes(); ++m) {
+    std::vector<int> queue{mesh.vertex_offset[m]};
+    placed[queue[0]] = 1;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int i = queue[q];
+      for (int j : nb[i]) {
+        if (placed[j]) continue;
+        mesh.x[j][2] -= box_z * std::round((mesh.x[j][2] - mesh.x[i][2]) / box_z);
+        placed[j] = 1;
+        queue.push_back(j);
+      }
+    }
   }
 }
 }  // namespace mpcflow

@@ -29,5 +29,9 @@ void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<dou
 // orientation and V - E + F = 2 per membrane.
 void check_closed_surface(const MembraneMesh& mesh);
 double mesh_area(const MembraneMesh& mesh);
+// Makes every membrane continuous along a periodic z of length box_z: each vertex is moved by
+// whole periods to the image nearest to its already placed neighbours (a walk over the bonds
+// from the membrane's first vertex), so a membrane cut by the boundary is whole again.
+void unwrap_periodic_z(MembraneMesh& mesh, double box_z);
 double mean_bond_length(const MembraneMesh& mesh);
 }  // namespace mpcflow

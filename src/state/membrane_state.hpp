@@ -1,21 +1,24 @@
 #pragma once
 // Device state of one or several membranes (SoA): positions, velocities, forces, per-vertex
 // potential energy of the last force evaluation, membrane id per vertex, the triangle-derived
-// topology and (for the RBC model) the fixed spring network.
+// topology and (for the RBC model) the fixed spring network; x0, the positions at the start of
+// the current collision step (for the moving-triangle bounce-back); per membrane the number of
+// periods image_z it was moved by along a periodic z (true z = z + image_z Lz) and whether its
+// forces are stale (an accepted flip changed its bonds since the last force pass).
 #include <array>
 #include <stdexcept>
 #include <vector>
-#include "kernels/membrane/topology_rebuild.hpp"
 #include "kernels/membrane/spring_network_force.hpp"
 #include "kernels/membrane/topology_rebuild.hpp"
 #include "src/state/membrane_mesh.hpp"
 
 namespace mpcflow {
 template <class Real, class Space = ExecSpace> struct MembraneState {
-  Vec3View<Real, Space> x, v, f;
+  Vec3View<Real, Space> x, v, f, x0;
   View1<Real, Space> energy;                          // per vertex, all terms
   View1<int, Space> membrane_id, vertex_offset, triangle_offset;
   View1<Real, Space> volume, volume0;                 // per membrane
+  View1<int, Space> image_z, forces_stale;            // per membrane
   membrane::MeshTopology<Space> topo;
   membrane::SpringNetwork<Space> springs;             // empty unless the RBC network is on
 
@@ -23,13 +26,21 @@ template <class Real, class Space = ExecSpace> struct MembraneState {
   int n_membranes() const { return int(volume.extent(0)); }
 
   // Uploads a mesh (velocities zero) and builds its topology; target volumes per membrane.
-  static MembraneState from_mesh(const MembraneMesh& mesh, const std::vector<double>& target_volume) {
+  // With box_z > 0 (periodic along z), a membrane given cut by the boundary (vertices wrapped
+  // into [0, box_z)) is made continuous first (unwrap_periodic_z).
+  static MembraneState from_mesh(const MembraneMesh& mesh_in, const std::vector<double>& target_volume,
+                                 double box_z = 0) {
+    MembraneMesh mesh = mesh_in;
+    if (box_z > 0) unwrap_periodic_z(mesh, box_z);
     MembraneState s;
     const int n = mesh.n_vertices(), nt = int(mesh.triangles.size()), nm = mesh.n_membranes();
     if (int(target_volume.size()) != nm) throw std::invalid_argument("membrane state: one target volume per membrane");
     s.x = Vec3View<Real, Space>("membrane::x", n);
     s.v = Vec3View<Real, Space>("membrane::v", n);
     s.f = Vec3View<Real, Space>("membrane::f", n);
+    s.x0 = Vec3View<Real, Space>("membrane::x0", n);
+    s.image_z = View1<int, Space>("membrane::image_z", nm);
+    s.forces_stale = View1<int, Space>("membrane::forces_stale", nm);
     s.energy = View1<Real, Space>("membrane::energy", n);
     s.membrane_id = View1<int, Space>("membrane::id", n);
     s.vertex_offset = View1<int, Space>("membrane::vertex_offset", nm + 1);
@@ -53,6 +64,7 @@ template <class Real, class Space = ExecSpace> struct MembraneState {
     for (int t = 0; t < nt; ++t)
       for (int k = 0; k < 3; ++k) ht(t, k) = mesh.triangles[t][k];
     Kokkos::deep_copy(s.x, hx);
+    Kokkos::deep_copy(s.x0, hx);
     Kokkos::deep_copy(s.membrane_id, hid);
     Kokkos::deep_copy(s.vertex_offset, hvo);
     Kokkos::deep_copy(s.triangle_offset, hto);
@@ -62,12 +74,21 @@ template <class Real, class Space = ExecSpace> struct MembraneState {
     return s;
   }
 
-  // The RBC network: the current bonds, frozen (the rings are copied, so later flips leave it).
+  // The RBC network: the current bonds, frozen into their own CSR (later flips leave it).
   void freeze_spring_network() {
-    springs.offset = View1<int, Space>("membrane::spring_offset", topo.ring_offset.extent(0));
-    springs.partner = View1<int, Space>("membrane::spring_partner", topo.ring.extent(0));
-    Kokkos::deep_copy(springs.offset, topo.ring_offset);
-    Kokkos::deep_copy(springs.partner, topo.ring);
+    auto deg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), topo.deg);
+    auto ring = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), topo.ring);
+    const int n = n_vertices();
+    springs.offset = View1<int, Space>("membrane::spring_offset", n + 1);
+    auto ho = Kokkos::create_mirror_view(springs.offset);
+    ho(0) = 0;
+    for (int i = 0; i < n; ++i) ho(i + 1) = ho(i) + deg(i);
+    springs.partner = View1<int, Space>("membrane::spring_partner", ho(n));
+    auto hp = Kokkos::create_mirror_view(springs.partner);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < deg(i); ++k) hp(ho(i) + k) = ring(i, k);
+    Kokkos::deep_copy(springs.offset, ho);
+    Kokkos::deep_copy(springs.partner, hp);
   }
 
   // Host copy of positions and triangles (membrane ranges as uploaded).

@@ -1,0 +1,357 @@
+#pragma once
+// All force terms of one membrane in one team (docs/physics.md §6), for the league-over-membranes
+// kernels of membrane_substeps.hpp: the work of a cell stays in one team (on a CPU one or a few
+// threads, its ~100 KB of state in their cache), so many cells cost linearly and a cell pays
+// no fork/join per term. Passes, separated by team barriers:
+//   list      excluded-volume neighbour list (all pairs of the membrane closer than
+//             l_c1 + skin), rebuilt only when two vertices may have closed the skin: when
+//             2 max_i |(x_i - xl_i) - (x_0 - xl_0)| > skin (xl = positions at the last build,
+//             vertex 0 the membrane's first: a common translation never triggers a rebuild).
+//             Build: the vertices sorted along the axis of the largest extent (insertion sort
+//             from the previous order, nearly linear), then each vertex scans its sorted
+//             neighbourhood while the axis distance is below the cutoff (sweep and prune).
+//   triangle  per triangle once: normal n = (r1 - r0) x (r2 - r0) (|n| = 2S for all three
+//             corners), the three cotangents cot_k = (u.w)/|n| and their gradients with respect
+//             to the two other corners, the area factor k_S (S - S0) / (2|n|), (k_S/2)(S - S0)^2,
+//             and the signed volume r0.(r1 x r2) relative to the membrane's first vertex.
+//   volume    V_m = (1/6) sum_t in triangle order (one thread: the same on every backend).
+//   curvature per vertex, a gather over its ring of the stored cotangents:
+//             L_i = sum_j w_ij (r_i - r_j), sigma_i = (1/4) sum_j w_ij r_ij^2,
+//             A_i = kappa L_i / sigma_i, B_i = kappa |L_i|^2 / (2 sigma_i^2) (bending_force.hpp).
+//   corner    per triangle once: the bending force on each corner from the three angles of this
+//             triangle (chain rule through the stored cotangent gradients, bending_force.hpp)
+//             plus the area force -k_S (S - S0) dS/dr; 9 reals.
+//   force     per vertex, a gather: its corners' forces, the volume force, tether attraction
+//             (bonds), repulsion (list), springs; writes f and e (no atomics, fixed order:
+//             bitwise the same on every backend, thread count and team size). Optionally the
+//             closing half kick v += (dt/2m) f and the stability check of the vertex
+//             (stability_check.hpp), whose lowest failing vertex per membrane is kept as
+//             8 * (vertex - first vertex) + reason.
+// Each term can be switched off (a bit mask), so one term alone gives the forces the
+// diagnosis and the tests need.
+#include "kernels/membrane/bending_force.hpp"
+#include "kernels/membrane/spring_network_force.hpp"
+#include "kernels/membrane/stability_check.hpp"
+#include "kernels/membrane/tether_force.hpp"
+
+namespace mpcflow::membrane {
+enum TermBit : unsigned { kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8 };
+constexpr int kTriData = 36;   // per triangle: see the slots below
+constexpr int kMaxList = 64;   // list entries per vertex: more cannot fit within l_c1 + skin
+                               // at mutual distances > l_min (a packing bound)
+constexpr int kStable = 2147483647;  // unstable(m) of a membrane with no failing vertex
+namespace slot {
+constexpr int cot = 0, g_next = 3, g_prev = 12, normal = 21, area_coef = 24, area_e = 25, vol = 26, force = 27;
+}
+
+template <class Real> struct CellForceParams {
+  TetherParams<Real> tether;
+  Real kappa, k_S, S0, k_V, k_el;
+  Real skin;
+  unsigned terms;
+};
+
+template <class Real, class Space> struct CellForceScratch {
+  using mem = typename Space::memory_space;
+  Kokkos::View<Real* [kTriData], Kokkos::LayoutRight, mem> tri;
+  Vec3View<Real, Space> A, x_list;
+  View1<Real, Space> B, e_bend;
+  Kokkos::View<int* [kMaxList], Kokkos::LayoutRight, mem> list;
+  View1<int, Space> list_n, order;                        // order: vertices sorted along the sweep axis
+  View1<Real, Space> key;                                 // their coordinate on that axis
+  View1<int, Space> list_valid, list_overflow, unstable;  // per membrane
+  CellForceScratch() = default;
+  CellForceScratch(int n_vertices, int n_triangles, int n_membranes)
+      : tri("membrane::tri_data", n_triangles), A("membrane::bending_A", n_vertices),
+        x_list("membrane::x_list", n_vertices), B("membrane::bending_B", n_vertices),
+        e_bend("membrane::bending_e", n_vertices), list("membrane::list", n_vertices),
+        list_n("membrane::list_n", n_vertices), order("membrane::list_order", n_vertices),
+        key("membrane::list_key", n_vertices), list_valid("membrane::list_valid", n_membranes),
+        list_overflow("membrane::list_overflow", n_membranes), unstable("membrane::unstable", n_membranes) {}
+};
+
+// The force terms of one membrane; a copyable functor (Views and parameters) whose passes a
+// team runs for membrane m. f and e are the outputs (the state's, or scratch for one term).
+template <class Real, class Space> struct CellForces {
+  using mem = typename Space::memory_space;
+  Vec3View<Real, Space> x, v, f;
+  View1<Real, Space> e;
+  View1<int, Space> vertex_offset, triangle_offset;
+  View1<Real, Space> volume, volume0;
+  MeshTopology<Space> topo;
+  SpringNetwork<Space> springs;
+  CellForceScratch<Real, Space> s;
+  CellForceParams<Real> p;
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void maintain_list(const Member& team, int m) const {
+    const int v0 = vertex_offset(m), v1 = vertex_offset(m + 1);
+    const Real rc = p.tether.l_c1 + p.skin;
+    if (s.list_valid(m)) {
+      const Vec3<Real> d0 = load3(x, v0) - load3(s.x_list, v0);
+      Real worst = 0;
+      Kokkos::parallel_reduce(
+          Kokkos::TeamThreadRange(team, v0, v1),
+          [&](int i, Real& w) {
+            const Real d2 = norm2(load3(x, i) - load3(s.x_list, i) - d0);
+            if (d2 > w) w = d2;
+          },
+          Kokkos::Max<Real>(worst));
+      team.team_barrier();
+      if (Real(4) * worst <= p.skin * p.skin) return;
+    }
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      Vec3<Real> lo = load3(x, v0), hi = lo;
+      for (int i = v0; i < v1; ++i)
+        for (int d = 0; d < 3; ++d) {
+          const Real c = x(i, d);
+          lo[d] = c < lo[d] ? c : lo[d];
+          hi[d] = c > hi[d] ? c : hi[d];
+        }
+      const Vec3<Real> ext = hi - lo;
+      const int ax = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+      if (!s.list_valid(m))
+        for (int i = v0; i < v1; ++i) s.order(i) = i;
+      // insertion sort by (key, id) from the previous order
+      for (int q = v0; q < v1; ++q) {
+        const int id = s.order(q);
+        const Real k = x(id, ax);
+        int r = q - 1;
+        for (; r >= v0 && (s.key(r) > k || (s.key(r) == k && s.order(r) > id)); --r) {
+          s.order(r + 1) = s.order(r);
+          s.key(r + 1) = s.key(r);
+        }
+        s.order(r + 1) = id;
+        s.key(r + 1) = k;
+      }
+    });
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, v1), [&](int q) {
+      const int i = s.order(q);
+      const Vec3<Real> xi = load3(x, i);
+      const Real ki = s.key(q);
+      int n = 0;
+      auto take = [&](int r) {
+        const int j = s.order(r);
+        if (norm2(xi - load3(x, j)) >= rc * rc) return;
+        if (n < kMaxList) s.list(i, n) = j;
+        ++n;
+      };
+      for (int r = q - 1; r >= v0 && ki - s.key(r) < rc; --r) take(r);
+      for (int r = q + 1; r < v1 && s.key(r) - ki < rc; ++r) take(r);
+      if (n > kMaxList) { Kokkos::atomic_fetch_max(&s.list_overflow(m), n); n = kMaxList; }
+      s.list_n(i) = n;
+      store3(s.x_list, i, xi);
+    });
+    team.team_barrier();
+    Kokkos::single(Kokkos::PerTeam(team), [&]() { s.list_valid(m) = 1; });
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void triangle_pass(const Member& team, int m) const {
+    const auto tri = topo.triangles;
+    const Vec3<Real> o = load3(x, vertex_offset(m));
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, triangle_offset(m), triangle_offset(m + 1)), [&](int t) {
+      const Vec3<Real> r[3] = {load3(x, tri(t, 0)), load3(x, tri(t, 1)), load3(x, tri(t, 2))};
+      const Vec3<Real> n = cross(r[1] - r[0], r[2] - r[0]);
+      const Real two_s = norm(n), ic = Real(1) / two_s, ic3 = ic * ic * ic;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3<Real> u = r[(k + 1) % 3] - r[k], w = r[(k + 2) % 3] - r[k];
+        const Real d = dot(u, w), uu = norm2(u), ww = norm2(w), dc3 = d * ic3;
+        const Vec3<Real> gn = ic * w - dc3 * (ww * u - d * w), gp = ic * u - dc3 * (uu * w - d * u);
+        s.tri(t, slot::cot + k) = d * ic;
+        s.tri(t, slot::g_next + 3 * k) = gn.x; s.tri(t, slot::g_next + 3 * k + 1) = gn.y; s.tri(t, slot::g_next + 3 * k + 2) = gn.z;
+        s.tri(t, slot::g_prev + 3 * k) = gp.x; s.tri(t, slot::g_prev + 3 * k + 1) = gp.y; s.tri(t, slot::g_prev + 3 * k + 2) = gp.z;
+      }
+      const Real ds = Real(0.5) * two_s - p.S0;
+      s.tri(t, slot::normal) = n.x; s.tri(t, slot::normal + 1) = n.y; s.tri(t, slot::normal + 2) = n.z;
+      s.tri(t, slot::area_coef) = p.k_S * ds * Real(0.5) * ic;
+      s.tri(t, slot::area_e) = Real(0.5) * p.k_S * ds * ds;
+      s.tri(t, slot::vol) = dot(r[0] - o, cross(r[1] - o, r[2] - o));
+    });
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void volume_pass(const Member& team, int m) const {
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      Real sum = 0;
+      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri(t, slot::vol);
+      volume(m) = sum / Real(6);
+    });
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void curvature_pass(const Member& team, int m) const {
+    const auto tri = topo.triangles;
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)), [&](int i) {
+      const int deg = topo.deg(i);
+      const Vec3<Real> xi = load3(x, i);
+      Vec3<Real> L{0, 0, 0};
+      Real sigma = 0;
+      int t_prev = topo.ring_tri(i, deg - 1);
+      for (int k = 0; k < deg; ++k) {
+        const int t = topo.ring_tri(i, k);
+        // cot at the corner opposite bond (i, j) in triangle k (i, j, next) and k-1 (i, prev, j)
+        const Real c1 = s.tri(t, slot::cot + (corner_of(tri, t, i) + 2) % 3);
+        const Real c2 = s.tri(t_prev, slot::cot + (corner_of(tri, t_prev, i) + 1) % 3);
+        const Vec3<Real> d = xi - load3(x, topo.ring(i, k));
+        const Real w = Real(0.5) * (c1 + c2);
+        L += w * d;
+        sigma += Real(0.25) * w * norm2(d);
+        t_prev = t;
+      }
+      const Real l2s = norm2(L) / sigma;
+      store3(s.A, i, (p.kappa / sigma) * L);
+      s.B(i) = Real(0.5) * p.kappa * l2s / sigma;
+      s.e_bend(i) = Real(0.5) * p.kappa * l2s;
+    });
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void corner_pass(const Member& team, int m) const {
+    const auto tri = topo.triangles;
+    const bool bend = p.terms & kBendingBit, area = p.terms & kAreaVolumeBit;
+    auto g_of = [](Vec3<Real> xp, Vec3<Real> xq, Vec3<Real> Ap, Vec3<Real> Aq, Real Bp, Real Bq) {
+      const Vec3<Real> d = xp - xq;
+      return Real(0.5) * dot(Ap - Aq, d) - Real(0.125) * (Bp + Bq) * norm2(d);
+    };
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, triangle_offset(m), triangle_offset(m + 1)), [&](int t) {
+      const int id[3] = {tri(t, 0), tri(t, 1), tri(t, 2)};
+      const Vec3<Real> r[3] = {load3(x, id[0]), load3(x, id[1]), load3(x, id[2])};
+      auto g3 = [&](int base) { return Vec3<Real>{s.tri(t, base), s.tri(t, base + 1), s.tri(t, base + 2)}; };
+      Vec3<Real> A[3], fc[3];
+      Real B[3], g[3];  // g[k]: of the bond opposite corner k
+      if (bend) {
+        for (int k = 0; k < 3; ++k) { A[k] = load3(s.A, id[k]); B[k] = s.B(id[k]); }
+        for (int k = 0; k < 3; ++k) {
+          const int a = (k + 1) % 3, b = (k + 2) % 3;
+          g[k] = g_of(r[a], r[b], A[a], A[b], B[a], B[b]);
+        }
+      }
+      const Vec3<Real> n = g3(slot::normal);
+      for (int k = 0; k < 3; ++k) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;  // corner k = i, then a, b counter-clockwise
+        Vec3<Real> grad{0, 0, 0};
+        if (bend) {
+          // angle at i, opposite bond ab: i enters only through the cotangent
+          grad -= g[k] * (g3(slot::g_next + 3 * k) + g3(slot::g_prev + 3 * k));
+          // angle at a (i is its previous corner), opposite bond ib
+          grad += g[a] * g3(slot::g_prev + 3 * a) +
+                  s.tri(t, slot::cot + a) * (Real(0.5) * (A[k] - A[b]) - Real(0.25) * (B[k] + B[b]) * (r[k] - r[b]));
+          // angle at b (i is its next corner), opposite bond ia
+          grad += g[b] * g3(slot::g_next + 3 * b) +
+                  s.tri(t, slot::cot + b) * (Real(0.5) * (A[k] - A[a]) - Real(0.25) * (B[k] + B[a]) * (r[k] - r[a]));
+        }
+        fc[k] = Vec3<Real>{-grad.x, -grad.y, -grad.z};
+        if (area) fc[k] -= s.tri(t, slot::area_coef) * cross(r[a] - r[b], n);
+      }
+      for (int k = 0; k < 3; ++k) {
+        s.tri(t, slot::force + 3 * k) = fc[k].x;
+        s.tri(t, slot::force + 3 * k + 1) = fc[k].y;
+        s.tri(t, slot::force + 3 * k + 2) = fc[k].z;
+      }
+    });
+  }
+
+  // kick > 0: v += kick f afterwards and the stability check with (dt, max_step).
+  template <class Member>
+  KOKKOS_INLINE_FUNCTION void force_pass(const Member& team, int m, Real kick, Real dt, Real max_step) const {
+    const auto tri = topo.triangles;
+    const bool bend = p.terms & kBendingBit, area = p.terms & kAreaVolumeBit, teth = p.terms & kTetherBit;
+    const bool spr = p.terms & kSpringsBit;
+    const int v0 = vertex_offset(m);
+    const Real dv = volume(m) - volume0(m);
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, vertex_offset(m + 1)), [&](int i) {
+      const int deg = topo.deg(i);
+      const Vec3<Real> xi = load3(x, i);
+      Vec3<Real> fi{0, 0, 0}, gv{0, 0, 0};
+      Real ei = bend ? s.e_bend(i) : Real(0);
+      if (area && i == v0) ei += Real(0.5) * p.k_V * dv * dv;
+      int why = int(Instability::none);
+      for (int k = 0; k < deg; ++k) {
+        const int a = topo.ring(i, k), t = topo.ring_tri(i, k);
+        const int r = corner_of(tri, t, i);
+        if (bend || area)
+          fi += Vec3<Real>{s.tri(t, slot::force + 3 * r), s.tri(t, slot::force + 3 * r + 1),
+                           s.tri(t, slot::force + 3 * r + 2)};
+        if (area) {
+          ei += s.tri(t, slot::area_e) / Real(3);
+          gv += Vec3<Real>{s.tri(t, slot::normal), s.tri(t, slot::normal + 1), s.tri(t, slot::normal + 2)};
+        }
+        const Vec3<Real> d = xi - load3(x, a);
+        const Real rr = norm(d);
+        if (teth) {
+          Real u, du;
+          p.tether.attraction(rr, u, du);
+          fi -= (du / rr) * d;
+          ei += Real(0.5) * u;
+        }
+        if (why == int(Instability::none) && rr <= p.tether.l_min) why = int(Instability::bond_short);
+        if (why == int(Instability::none) && rr >= p.tether.l_max) why = int(Instability::bond_long);
+      }
+      if (area) fi -= (p.k_V * dv / Real(6)) * gv;
+      if (teth)
+        for (int q = 0; q < s.list_n(i); ++q) {
+          const Vec3<Real> d = xi - load3(x, s.list(i, q));
+          if (norm2(d) >= p.tether.l_c1 * p.tether.l_c1) continue;  // beyond the repulsion
+          const Real rr = norm(d);
+          Real u, du;
+          p.tether.repulsion(rr, u, du);
+          fi -= (du / rr) * d;
+          ei += Real(0.5) * u;
+        }
+      if (spr) {
+        Vec3<Real> d{0, 0, 0};
+        Real r2 = 0;
+        for (int q = springs.offset(i); q < springs.offset(i + 1); ++q) {
+          const Vec3<Real> dij = xi - load3(x, springs.partner(q));
+          d += dij;
+          r2 += norm2(dij);
+        }
+        fi -= p.k_el * d;
+        ei += Real(0.25) * p.k_el * r2;
+      }
+      store3(f, i, fi);
+      e(i) = ei;
+      if (kick > Real(0)) {
+        const Vec3<Real> vi = load3(v, i) + kick * fi;
+        store3(v, i, vi);
+        if (!finite(norm2(xi)) || !finite(norm2(vi)) || !finite(norm2(fi))) why = int(Instability::not_finite);
+        else if (norm(vi) * dt > max_step) why = int(Instability::large_step);
+        if (why != int(Instability::none)) Kokkos::atomic_fetch_min(&s.unstable(m), 8 * (i - v0) + why);
+      }
+    });
+  }
+
+  // All passes; kick as in force_pass.
+  template <class Member>
+  KOKKOS_INLINE_FUNCTION void compute(const Member& team, int m, Real kick = Real(0), Real dt = Real(0),
+                                      Real max_step = Real(0)) const {
+    if (p.terms & kTetherBit) maintain_list(team, m);
+    triangle_pass(team, m);
+    team.team_barrier();
+    volume_pass(team, m);
+    if (p.terms & kBendingBit) curvature_pass(team, m);
+    team.team_barrier();
+    if (p.terms & (kBendingBit | kAreaVolumeBit)) {
+      corner_pass(team, m);
+      team.team_barrier();
+    }
+    force_pass(team, m, kick, dt, max_step);
+    team.team_barrier();
+  }
+};
+
+// Threads per membrane: on a CPU the threads shared out over the membranes (one cell on two
+// threads: a team of two; a hundred cells: one thread each); on a device a block per membrane.
+// Results do not depend on it (gathers in a fixed order, sums by one thread).
+template <class Space> int membrane_team_size(const Space& space, int n_membranes) {
+  if (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible) return 128;
+  const int t = space.concurrency() / (n_membranes > 0 ? n_membranes : 1);
+  return t < 1 ? 1 : t;
+}
+
+// Forces and energies of every membrane into c.f, c.e (volumes into c.volume).
+template <class Real, class Space> void cell_forces(const Space& space, const CellForces<Real, Space>& c) {
+  const int nm = int(c.volume.extent(0));
+  using Member = typename Kokkos::TeamPolicy<Space>::member_type;
+  Kokkos::parallel_for(MPCFLOW_LABEL("membrane::cell_forces"),
+                       Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
+                       KOKKOS_LAMBDA(const Member& team) { c.compute(team, team.league_rank()); });
+}
+}  // namespace mpcflow::membrane

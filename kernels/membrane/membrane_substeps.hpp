@@ -1,0 +1,74 @@
+#pragma once
+// Velocity Verlet substeps of all membranes in one launch: a league over membranes, one team
+// per membrane (on a CPU one thread, or a few when there are fewer cells than threads) that runs every substep of a collision step on its
+// cell without leaving the kernel (cell_forces.hpp). Per substep, with BAOAB when gamma > 0
+// (langevin_verlet.hpp):
+//   KD   v += (dt/2m) f; x += dt v (or the A O A split);
+//   F    all forces at the new x;
+//   K    v += (dt/2m) f, with the stability check of every vertex folded into this pass.
+// run(n, close): n KD's, each followed by F K, except that the last F K is left out when
+// close = false: the positions are then final and the forces pending, so that a pipeline can
+// stream the solvent, bounce it off the triangles x0 -> x, sweep bond flips, and only then
+// close the step with run(0, true) = F K, whose forces see the new bonds (no second force
+// pass for flips). A membrane whose forces are stale (stale(m) = 1, set by an accepted flip)
+// first recomputes them. A failing vertex stops its membrane's loop at that substep; the
+// lowest one is kept per membrane (cell_forces.hpp) and read by the host at the end of the
+// launch (the only sync point).
+// begin_collision_step: for a box periodic in z (Lz > 0) every membrane is moved by whole
+// periods so that its first vertex lies in [0, Lz) (image_z counts the periods): coordinates
+// stay bounded, so float keeps its precision however far a cell drifts, while a membrane is
+// never cut (its coordinates are continuous across the boundary, forces need no minimum
+// image); then x0 = x for the moving-triangle bounce-back.
+#include "kernels/membrane/cell_forces.hpp"
+#include "kernels/membrane/langevin_verlet.hpp"
+
+namespace mpcflow::membrane {
+template <bool kThermostat, class Real, class Space>
+void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>& c, const View1<int, Space>& stale,
+                              LangevinParams<Real> lp, Real max_step, int n, bool close) {
+  const int nm = int(c.volume.extent(0));
+  using Member = typename Kokkos::TeamPolicy<Space>::member_type;
+  const Real kick = Real(0.5) * lp.dt / lp.mass;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("membrane::substeps"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
+      KOKKOS_LAMBDA(const Member& team) {
+        const int m = team.league_rank();
+        if (c.s.unstable(m) != kStable) return;
+        if (stale(m) && n > 0) c.compute(team, m);
+        if (n > 0 || close) Kokkos::single(Kokkos::PerTeam(team), [&]() { stale(m) = 0; });
+        for (int k = 0; k < n || (k == 0 && close); ++k) {
+          if (k < n) {
+            LangevinParams<Real> q = lp;
+            q.substep += uint32_t(k);
+            Kokkos::parallel_for(Kokkos::TeamThreadRange(team, c.vertex_offset(m), c.vertex_offset(m + 1)),
+                                 [&](int i) { kick_drift_vertex<kThermostat>(c.x, c.v, c.f, q, i); });
+            team.team_barrier();
+          }
+          if (k + 1 < n || close) c.compute(team, m, kick, lp.dt, max_step);
+          if (c.s.unstable(m) != kStable) return;
+        }
+      });
+}
+
+template <class Real, class Space>
+void begin_collision_step(const Space& space, const Vec3View<Real, Space>& x, const Vec3View<Real, Space>& x0,
+                          const Vec3View<Real, Space>& x_list, const View1<int, Space>& vertex_offset,
+                          const View1<int, Space>& image_z, Real Lz) {
+  const int nm = int(image_z.extent(0));
+  using Member = typename Kokkos::TeamPolicy<Space>::member_type;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("membrane::begin_step"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
+      KOKKOS_LAMBDA(const Member& team) {
+        const int m = team.league_rank(), v0 = vertex_offset(m), v1 = vertex_offset(m + 1);
+        int periods = 0;
+        if (Lz > Real(0)) periods = int(math::floor(x(v0, 2) / Lz));
+        team.team_barrier();  // every thread has read x(v0) before it moves
+        const Real shift = Real(periods) * Lz;
+        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, v1), [&](int i) {
+          if (periods != 0) { x(i, 2) -= shift; x_list(i, 2) -= shift; }
+          x0(i, 0) = x(i, 0); x0(i, 1) = x(i, 1); x0(i, 2) = x(i, 2);
+        });
+        Kokkos::single(Kokkos::PerTeam(team), [&]() { image_z(m) += periods; });
+      });
+}
+}  // namespace mpcflow::membrane
