@@ -40,8 +40,10 @@ constexpr int kTriData = 36;   // per triangle: see the slots below
 constexpr int kMaxList = 64;   // list entries per vertex: more cannot fit within l_c1 + skin
                                // at mutual distances > l_min (a packing bound)
 constexpr int kStable = 2147483647;  // unstable(m) of a membrane with no failing vertex
+// (an enum, not constexpr ints: View indices are taken by reference, which device code cannot
+// bind to a host constant)
 namespace slot {
-constexpr int cot = 0, g_next = 3, g_prev = 12, normal = 21, area_coef = 24, area_e = 25, vol = 26, force = 27;
+enum : int { cot = 0, g_next = 3, g_prev = 12, normal = 21, area_coef = 24, area_e = 25, vol = 26, force = 27 };
 }
 
 template <class Real> struct CellForceParams {

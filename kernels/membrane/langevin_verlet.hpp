@@ -9,6 +9,7 @@
 // the same noise. kick_drift_vertex is the first half (B A O A) of one vertex, used by the
 // membrane substeps kernel (membrane_substeps.hpp) and by kick_drift.
 // Thread mapping (kick_drift): one thread per vertex; traffic 9 reals read, 6 written.
+#include <cmath>
 #include <cstdint>
 #include "kernels/common/rng.hpp"
 
@@ -19,16 +20,23 @@ template <class Real> struct LangevinParams {
   uint32_t substep;
 };
 
+// The O step's c1 = exp(-gamma dt) and c2 = sqrt((1 - c1^2) kBT / m), once per launch.
+template <class Real> struct OuCoefficients {
+  Real c1, c2;
+  explicit OuCoefficients(const LangevinParams<Real>& p)
+      : c1(std::exp(-p.gamma * p.dt)), c2(std::sqrt((Real(1) - c1 * c1) * p.kBT / p.mass)) {}
+};
+
 template <bool kThermostat, class Real, class V>
-KOKKOS_INLINE_FUNCTION void kick_drift_vertex(const V& x, const V& v, const V& f, const LangevinParams<Real>& p, int i) {
+KOKKOS_INLINE_FUNCTION void kick_drift_vertex(const V& x, const V& v, const V& f, const LangevinParams<Real>& p,
+                                              const OuCoefficients<Real>& ou, int i) {
   const Real half_dt = Real(0.5) * p.dt, kick = half_dt / p.mass;
   Vec3<Real> vi = load3(v, i) + kick * load3(f, i);
   Vec3<Real> xi = load3(x, i) + half_dt * vi;
   if (kThermostat) {
-    const Real c1 = math::exp(-p.gamma * p.dt), c2 = math::sqrt((Real(1) - c1 * c1) * p.kBT / p.mass);
     ItemRng<Real> rng(p.seed, RngPurpose::membrane_langevin, p.substep, uint32_t(i));
     const Real n0 = rng.normal(), n1 = rng.normal(), n2 = rng.normal();
-    vi = c1 * vi + c2 * Vec3<Real>{n0, n1, n2};
+    vi = ou.c1 * vi + ou.c2 * Vec3<Real>{n0, n1, n2};
   }
   xi += half_dt * vi;
   store3(x, i, xi);
@@ -38,8 +46,9 @@ KOKKOS_INLINE_FUNCTION void kick_drift_vertex(const V& x, const V& v, const V& f
 template <bool kThermostat, class Real, class Space>
 void kick_drift(const Space& space, const Vec3View<Real, Space>& x, const Vec3View<Real, Space>& v,
                 const Vec3View<Real, Space>& f, LangevinParams<Real> p) {
+  const OuCoefficients<Real> ou(p);
   Kokkos::parallel_for(
       MPCFLOW_LABEL("membrane::kick_drift"), Kokkos::RangePolicy<Space>(space, 0, int(x.extent(0))),
-      KOKKOS_LAMBDA(int i) { kick_drift_vertex<kThermostat>(x, v, f, p, i); });
+      KOKKOS_LAMBDA(int i) { kick_drift_vertex<kThermostat>(x, v, f, p, ou, i); });
 }
 }  // namespace mpcflow::membrane

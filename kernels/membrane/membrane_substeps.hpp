@@ -29,6 +29,7 @@ void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>&
   const int nm = int(c.volume.extent(0));
   using Member = typename Kokkos::TeamPolicy<Space>::member_type;
   const Real kick = Real(0.5) * lp.dt / lp.mass;
+  const OuCoefficients<Real> ou(lp);
   Kokkos::parallel_for(
       MPCFLOW_LABEL("membrane::substeps"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
       KOKKOS_LAMBDA(const Member& team) {
@@ -41,7 +42,7 @@ void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>&
             LangevinParams<Real> q = lp;
             q.substep += uint32_t(k);
             Kokkos::parallel_for(Kokkos::TeamThreadRange(team, c.vertex_offset(m), c.vertex_offset(m + 1)),
-                                 [&](int i) { kick_drift_vertex<kThermostat>(c.x, c.v, c.f, q, i); });
+                                 [&](int i) { kick_drift_vertex<kThermostat>(c.x, c.v, c.f, q, ou, i); });
             team.team_barrier();
           }
           if (k + 1 < n || close) c.compute(team, m, kick, lp.dt, max_step);
