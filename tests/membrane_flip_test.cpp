@@ -162,9 +162,9 @@ TEST(MembraneFlip, NonPositiveSigmaIsRejected) {
 // touch the first half of the vertices leaves those untouched, and the topology patched in
 // place equals the topology rebuilt from the triangles.
 namespace {
-struct VetoLowHalf {
+struct VetoLowHalf {  // the four-argument form
   int half;
-  KOKKOS_INLINE_FUNCTION bool operator()(int, int a, int b, int c, int d) const {
+  KOKKOS_INLINE_FUNCTION bool operator()(int a, int b, int c, int d) const {
     return a < half || b < half || c < half || d < half;
   }
 };

@@ -24,6 +24,8 @@
 //                  proposed bond; on acceptance writes 2 triangles, 4 rings, 5 edges, and marks
 //                  the membrane's forces stale; counts into 4 ints (atomics).
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 #include "kernels/common/rng.hpp"
 #include "kernels/membrane/bending_force.hpp"
 #include "kernels/membrane/tether_force.hpp"
@@ -111,6 +113,17 @@ template <class Space> struct EdgeMaskVeto {
   View1<const int, Space> mask;
   KOKKOS_INLINE_FUNCTION bool operator()(int e, int, int, int, int) const { return mask(e) != 0; }
 };
+
+// A veto is called as veto(edge, a, b, c, d) or, if it takes four ints, veto(a, b, c, d).
+template <class V> struct VetoTakesEdge {
+  template <class U> static auto test(int) -> decltype(std::declval<const U&>()(0, 0, 0, 0, 0), std::true_type());
+  template <class> static std::false_type test(...);
+  static constexpr bool value = decltype(test<V>(0))::value;
+};
+template <class V> KOKKOS_INLINE_FUNCTION bool flip_vetoed(const V& veto, int e, int a, int b, int c, int d) {
+  if constexpr (VetoTakesEdge<V>::value) return veto(e, a, b, c, d);
+  else return veto(a, b, c, d);
+}
 
 template <class Space> struct FlipScratch {
   View1<uint32_t, Space> priority;  // per edge
@@ -201,7 +214,7 @@ FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, cons
         const Philox4x32 r = flip_draw(p.seed, p.sweep, a, b);
         const Real u = Real((double(r.v[1]) + 0.5) * 2.3283064365386963e-10);
         if (!(du <= Real(0) || u < math::exp(-du / p.kBT))) return;
-        if (veto(e, a, b, c, d)) return;
+        if (flip_vetoed(veto, e, a, b, c, d)) return;
         // patch: triangles t0 = (a, d, c), t1 = (d, b, c); rings; the bond itself and its four
         // neighbours (their sides facing the quad)
         const int t0 = t.edge_tri(e, 0), t1 = t.edge_tri(e, 1);

@@ -11,8 +11,10 @@
 //   dyn.run_substeps(s);          // all substeps; the last one's force pass and half kick are
 //                                 // left open: s.x final, s.v half kicked
 //   ... solvent streaming and bounce-back on the triangles moving s.x0 -> s.x ...
-//   dyn.flip_sweep(s, veto);      // if dyn.flip_due(): a sweep; veto(edge, a, b, c, d) -> bool
-//                                 // (a device functor; omit it for none)
+//   dyn.flip_sweep(s, veto);      // if dyn.flip_due(): a sweep; veto(edge, a, b, c, d) or
+//                                 // veto(a, b, c, d) -> true rejects flipping bond ab to cd
+//                                 // (a device functor, called only for flips the energy
+//                                 // accepted; omit it for none)
 //   dyn.finish_step(s);           // forces at s.x with the new bonds, closing half kick,
 //                                 // stability check; then s.f, s.v are current
 //   ... collision ...

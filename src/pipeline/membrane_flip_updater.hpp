@@ -3,8 +3,8 @@
 // target-volume ramp. Neither recomputes forces: an accepted flip marks its membrane's forces
 // stale, and the next force pass (MembraneIntegrator::finish or run) sees the new bonds.
 //   BondFlipUpdater::sweep(s)          one parallel sweep (bond_flip.hpp)
-//   BondFlipUpdater::sweep(s, veto)    the same, with a device functor
-//                                      veto(edge, a, b, c, d) -> true rejects flipping bond ab
+//   BondFlipUpdater::sweep(s, veto)    the same, with a device functor veto(edge, a, b, c, d)
+//                                      or veto(a, b, c, d) -> true rejects flipping bond ab
 //                                      (to cd) that the energy accepted, e.g. because a solvent
 //                                      particle sits in the tetrahedron abcd; or
 //                                      membrane::EdgeMaskVeto<Space>{mask} for a per-edge mask
