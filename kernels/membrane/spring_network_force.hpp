@@ -1,10 +1,10 @@
 #pragma once
 // RBC elastic network (PHYSICS.md §4): zero-rest-length harmonic springs (k_el/2)|r_i - r_j|^2
 // on a fixed bond list built once from the initial mesh (never flipped), stored as its own CSR
-// adjacency. Shear modulus of the prestressed network mu = sqrt(3) k_el.
-// Thread mapping: one thread per vertex, a gather over its springs (no atomics); traffic per
-// vertex: its springs' partner positions, 3 force components and 1 energy written.
-// Energy: half of each spring to each end.
+// adjacency. Shear modulus of the prestressed network mu = sqrt(3) k_el (docs/physics.md §6).
+// spring_gather is the per-vertex gather over its springs, half of each spring's energy to each
+// end; the membrane force pass (cell_forces.hpp) calls it, and spring_network_force runs it
+// alone (one thread per vertex) for the network's own measurements (shear modulus test).
 #include "kernels/common/types.hpp"
 
 namespace mpcflow::membrane {
@@ -12,23 +12,35 @@ template <class Space> struct SpringNetwork {
   View1<int, Space> offset, partner;  // N+1, 2 * n_springs
 };
 
+// Adds vertex i's spring force to fi and its energy share to ei.
+template <class Real, class Space, class XV>
+KOKKOS_INLINE_FUNCTION void spring_gather(const SpringNetwork<Space>& net, const XV& x, int i, Real k_el,
+                                          Vec3<Real>& fi, Real& ei) {
+  const Vec3<Real> xi = load3(x, i);
+  Vec3<Real> d{0, 0, 0};
+  Real r2 = 0;
+  for (int q = net.offset(i); q < net.offset(i + 1); ++q) {
+    const Vec3<Real> dij = xi - load3(x, net.partner(q));
+    d += dij;
+    r2 += norm2(dij);
+  }
+  fi -= k_el * d;
+  ei += Real(0.25) * k_el * r2;
+}
+
+// f(i) = spring force, e(i) = energy share, for every vertex.
 template <class Real, class Space>
 void spring_network_force(const Space& space, const SpringNetwork<Space>& net, const Vec3View<Real, Space>& x,
                           const Vec3View<Real, Space>& f, const View1<Real, Space>& e, Real k_el) {
-  const int n = int(x.extent(0));
-  const auto offset = net.offset, partner = net.partner;
+  const SpringNetwork<Space> n = net;
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::spring_network_force"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int i) {
-        const Vec3<Real> xi = load3(x, i);
-        Vec3<Real> d{0, 0, 0};
-        Real r2 = 0;
-        for (int s = offset(i); s < offset(i + 1); ++s) {
-          const Vec3<Real> dij = xi - load3(x, partner(s));
-          d += dij;
-          r2 += norm2(dij);
-        }
-        f(i, 0) -= k_el * d.x; f(i, 1) -= k_el * d.y; f(i, 2) -= k_el * d.z;
-        e(i) += Real(0.25) * k_el * r2;
+      MPCFLOW_LABEL("membrane::spring_network_force"), Kokkos::RangePolicy<Space>(space, 0, int(x.extent(0))),
+      KOKKOS_LAMBDA(int i) {
+        Vec3<Real> fi{0, 0, 0};
+        Real ei = 0;
+        spring_gather(n, x, i, k_el, fi, ei);
+        store3(f, i, fi);
+        e(i) = ei;
       });
 }
 }  // namespace mpcflow::membrane
