@@ -21,6 +21,8 @@ class FailingPipeline final : public Pipeline {
   int n_particles() const override { return 1; }
   const std::vector<StageTime>& stage_times() const override { return times_; }
   std::vector<double> positions_and_velocities() const override { return {}; }
+  void save_state(io::CheckpointWriter& w) const override { w.put_scalar("failing.step", step_); }
+  void load_state(const io::CheckpointReader& r, bool) override { step_ = r.scalar<uint32_t>("failing.step"); }
 
  private:
   uint32_t bad_step_, step_ = 0;

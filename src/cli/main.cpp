@@ -1,20 +1,50 @@
-// mpcflow: command-line front end. Exit codes: 0 success, 1 usage, 2 invalid scene,
-// 3 unstable run (diagnosis printed, no results written), 4 I/O failure.
+// mpcflow: command-line front end. Exit statuses: see exit_table below (also in --help and README).
 #include <unistd.h>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
-#include <CLI/CLI.hpp>
 #include <cstring>
+#include <iostream>
+#include <optional>
+#include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include "default_scene.hpp"
 #include "src/analysis/srd_theory.hpp"
 #include "src/io/run_output.hpp"
 #include "src/pipeline/openmp_defaults.hpp"
 #include "src/pipeline/run.hpp"
+#include "src/pipeline/run_checkpoint.hpp"
+#include "src/scene/memory_estimate.hpp"
 #include "src/scene/scene.hpp"
+#include "src/scene/scene_warnings.hpp"
 
 namespace {
+enum Exit { success = 0, internal_error = 1, bad_input = 2, unstable = 3, io_error = 4, interrupted = 5 };
+const char* exit_table =
+    "Exit status:\n"
+    "  0  success\n"
+    "  1  internal error (a bug: please report it with the message)\n"
+    "  2  bad input: command line, missing or invalid scene file, key out of range, scene too large for the\n"
+    "     memory, --out not empty, a checkpoint that is missing, truncated, corrupted or of another system;\n"
+    "     nothing was run\n"
+    "  3  the run went unstable (diagnosis printed); DIR/checkpoint keeps the last good state\n"
+    "  4  I/O error: the run directory or a file in it could not be written\n"
+    "  5  interrupted by SIGINT or SIGTERM: the current step finished, DIR/checkpoint and the outputs so far\n"
+    "     were written; continue with `mpcflow run --resume DIR`";
+
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
+// SIGINT/SIGTERM end the run after the current step; a second one (the handler resets itself)
+// kills the process as usual.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 void print_progress(int64_t step, int64_t total, double rate) {
   const double eta = rate > 0 ? (total - step) / rate : 0;
   std::fprintf(stderr, "\r[mpcflow] step %lld/%lld (%3.0f%%)  %.0f steps/s  ETA %.0f s   ", (long long)step,
@@ -22,70 +52,170 @@ void print_progress(int64_t step, int64_t total, double rate) {
   std::fflush(stderr);
 }
 
-int run_command(const std::string& scene_path, const std::string& out, std::vector<std::string> sets,
-                int64_t steps, bool quiet) {
+struct RunOptions {
+  std::string scene, out = "runs/out", resume, from, steps;
+  std::vector<std::string> sets;
+  bool quiet = false, overwrite = false;
+};
+
+int fail(int status, const std::string& what) {
+  std::cerr << "mpcflow: " << what << "\n";
+  return status;
+}
+
+void describe(const mpcflow::Scene& scene, const std::string& how) {
+  const auto th = mpcflow::analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
+                                                scene.solvent.alpha_deg * M_PI / 180.0);
+  std::cerr << "[mpcflow] " << how << "scene '" << scene.run.name << "': ";
+  if (scene.membrane.enabled)
+    std::cerr << "membrane of " << scene.membrane.vertices << " vertices (" << scene.membrane.model << "), ";
+  else
+    std::cerr << scene.n_particles() << " particles, ";
+  std::cerr << scene.run.warmup << " + " << scene.run.steps << " steps, " << scene.run.precision << ", "
+            << Kokkos::DefaultExecutionSpace::name() << " x" << Kokkos::DefaultExecutionSpace().concurrency();
+  if (!scene.membrane.enabled) std::cerr << "; SRD theory eta = " << th.eta;
+  std::cerr << "\n";
+}
+
+// The scene to run and, for --resume/--from, the checkpoint it continues; nullopt after a
+// message when the input is bad.
+struct Start {
+  mpcflow::Scene scene;
+  std::optional<mpcflow::io::CheckpointReader> checkpoint;
+  bool resume = false;
+};
+
+Start load_start(RunOptions& o) {
   using namespace mpcflow;
-  if (steps > 0) sets.push_back("run.steps=" + std::to_string(steps));
-  Scene scene;
-  try {
-    scene = load_scene(scene_path, sets, default_scene_text());
-  } catch (const SceneError& e) {
-    std::cerr << "mpcflow: invalid scene: " << e.what() << "\n";
-    return 2;
+  Start st;
+  if (!o.steps.empty()) o.sets.push_back("run.steps=" + o.steps);  // range-checked with the scene
+  if (!o.resume.empty()) {
+    if (!o.scene.empty() || !o.sets.empty() || !o.from.empty())
+      throw SceneError("--resume DIR continues a run as it was: give no SCENE, --set, --steps or --from (to change keys, "
+                       "start a new run with SCENE --from DIR --out NEW --set ...)");
+    std::string note;
+    st.checkpoint.emplace(read_run_checkpoint(o.resume, &note));
+    if (!note.empty()) std::cerr << "[mpcflow] " << note << "\n";
+    st.scene = checkpoint_scene(*st.checkpoint);
+    st.resume = true;
+    o.out = o.resume;
+    return st;
   }
-  const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
-                                       scene.solvent.alpha_deg * M_PI / 180.0);
-  if (!quiet && scene.membrane.enabled)
-    std::cerr << "[mpcflow] scene '" << scene.run.name << "': membrane of " << scene.membrane.vertices << " vertices ("
-              << scene.membrane.model << "), " << scene.run.warmup << " + " << scene.run.steps << " steps, "
-              << scene.run.precision << ", " << Kokkos::DefaultExecutionSpace::name() << " x"
-              << Kokkos::DefaultExecutionSpace().concurrency() << "\n";
-  else if (!quiet)
-    std::cerr << "[mpcflow] scene '" << scene.run.name << "': " << scene.n_particles() << " particles, "
-              << scene.run.warmup << " + " << scene.run.steps << " steps, " << scene.run.precision << ", "
-              << Kokkos::DefaultExecutionSpace::name() << " x" << Kokkos::DefaultExecutionSpace().concurrency()
-              << "; SRD theory eta = " << th.eta << "\n";
-  RunResult result;
+  st.scene = load_scene(o.scene, o.sets, default_scene_text());
+  if (!o.from.empty()) {
+    std::string note;
+    st.checkpoint.emplace(read_run_checkpoint(o.from, &note));
+    if (!note.empty()) std::cerr << "[mpcflow] " << note << "\n";
+    check_same_system(checkpoint_scene(*st.checkpoint), st.scene);
+  }
+  return st;
+}
+
+int run_command(RunOptions o) {
+  using namespace mpcflow;
+  Start st;
+  try {
+    st = load_start(o);
+    check_memory(st.scene, Kokkos::DefaultHostExecutionSpace().concurrency(), machine_memory_bytes());
+  } catch (const SceneError& e) {
+    return fail(bad_input, std::string("invalid scene: ") + e.what());
+  } catch (const io::CheckpointError& e) {
+    return fail(bad_input, std::string("cannot continue from the checkpoint: ") + e.what());
+  }
+  const Scene& scene = st.scene;
+  try {
+    if (st.resume) io::probe_run_directory(o.out);
+    else io::prepare_run_directory(o.out, o.overwrite);
+  } catch (const io::RunDirectoryInUse& e) {
+    return fail(bad_input, e.what());
+  } catch (const std::exception& e) {
+    return fail(io_error, e.what());
+  }
+  if (!o.quiet) {
+    describe(scene, st.resume ? "resuming " : "");
+    for (const auto& w : scene_warnings(scene)) std::cerr << "[mpcflow] warning (" << w.id << "): " << w.message << "\n";
+  }
+
   std::unique_ptr<Pipeline> pipeline;
+  std::unique_ptr<RunLoop> loop;
   try {
     pipeline = make_pipeline(scene);
-    const bool tty = !quiet && isatty(STDERR_FILENO);
-    result = run_scene(scene, *pipeline, tty ? Progress(print_progress) : Progress());
-    if (tty) std::fprintf(stderr, "\n");
-  } catch (const InstabilityError& e) {
-    std::cerr << "\nmpcflow: run stopped, unstable: " << e.what() << "\n(no results written)\n";
-    return 3;
-  }
-  try {
-    io::write_run_directory(out, scene, result);
-    pipeline->write_outputs(out);
+    int64_t origin = 0;
+    if (st.checkpoint && !st.resume) origin = checkpoint_step(*st.checkpoint);
+    loop = std::make_unique<RunLoop>(scene, *pipeline, origin);
+    if (st.checkpoint) pipeline->load_state(*st.checkpoint, st.resume);
+    if (st.resume) loop->load(*st.checkpoint);
+  } catch (const io::CheckpointError& e) {
+    return fail(bad_input, std::string("cannot continue from the checkpoint: ") + e.what());
   } catch (const std::exception& e) {
-    std::cerr << "mpcflow: " << e.what() << "\n";
-    return 4;
+    return fail(bad_input, std::string("cannot set up the scene: ") + e.what());
   }
-  if (!quiet) {
+  if (!o.quiet && st.resume) std::cerr << "[mpcflow] continuing at step " << loop->steps_done() << " of " << loop->total_steps() << "\n";
+
+  install_stop_handlers();
+  const bool tty = !o.quiet && isatty(STDERR_FILENO);
+  int64_t last_checkpoint = -1;
+  auto checkpoint = [&] {
+    pipeline->check_state(loop->origin() + loop->steps_done() - 1);  // never save a state that failed
+    write_run_checkpoint(o.out, scene, *loop, *pipeline);
+    last_checkpoint = loop->origin() + loop->steps_done();
+  };
+  bool complete = false;
+  try {
+    complete = loop->run(
+        [&](int64_t done) {
+          if (stop_signal) return true;
+          if (scene.run.checkpoint_every > 0 && done % scene.run.checkpoint_every == 0) checkpoint();
+          return false;
+        },
+        tty ? Progress(print_progress) : Progress());
+    if (tty) std::fprintf(stderr, "\n");
+    checkpoint();
+  } catch (const InstabilityError& e) {
+    std::cerr << "\nmpcflow: run stopped, unstable: " << e.what() << "\n";
+    if (last_checkpoint >= 0) std::cerr << "(the last good state, step " << last_checkpoint << ", is in " << o.out << "/checkpoint)\n";
+    else std::cerr << "(no checkpoint had been written: run.checkpoint_every = " << scene.run.checkpoint_every << ")\n";
+    return unstable;
+  } catch (const std::exception& e) {
+    return fail(io_error, e.what());
+  }
+  const RunResult result = loop->result();
+  try {
+    io::write_run_directory(o.out, scene, result);
+    pipeline->write_outputs(o.out);
+  } catch (const std::exception& e) {
+    return fail(io_error, e.what());
+  }
+  if (!complete) {
+    std::cerr << "\nmpcflow: interrupted by signal " << int(stop_signal) << " after step " << loop->steps_done() << " of "
+              << loop->total_steps() << "; checkpoint and outputs so far in " << o.out << "/; continue with: mpcflow run --resume "
+              << o.out << "\n";
+    return interrupted;
+  }
+  if (!o.quiet) {
     std::cerr << "[mpcflow] " << result.wall_time_s << " s, " << result.particle_steps_per_s
               << " particle-steps/s; T = " << result.temperature.value << " +- " << result.temperature.error;
     if (scene.flow())
       std::cerr << "; eta = " << result.viscosity.value << " +- " << result.viscosity.error << " (theory "
                 << result.eta_theory << "), slip/centre = " << result.slip_velocity.value / result.centre_velocity.value;
-    std::cerr << "\n[mpcflow] results in " << out << "/\n";
+    std::cerr << "\n[mpcflow] results in " << o.out << "/\n";
   }
-  return 0;
+  return success;
 }
 
 int check_command(const std::string& scene_path, const std::vector<std::string>& sets) {
   using namespace mpcflow;
   try {
     const Scene s = load_scene(scene_path, sets, default_scene_text());
+    check_memory(s, Kokkos::DefaultHostExecutionSpace().concurrency(), machine_memory_bytes());
     const auto th = analysis::srd_theory(s.solvent.density, s.solvent.kT, s.solvent.dt, s.solvent.alpha_deg * M_PI / 180.0);
     std::cout << "scene '" << s.run.name << "' is valid: " << s.n_particles() << " particles, "
-              << s.box.nx() * s.box.ny() * s.box.nz() << " cells; eta = " << th.eta << " (kin " << th.eta_kin
+              << int64_t(s.box.nx()) * s.box.ny() * s.box.nz() << " cells; eta = " << th.eta << " (kin " << th.eta_kin
               << ", col " << th.eta_col << "), D = " << th.diffusion << "\n";
-    return 0;
+    for (const auto& w : scene_warnings(s)) std::cout << "warning (" << w.id << "): " << w.message << "\n";
+    return success;
   } catch (const SceneError& e) {
-    std::cerr << "mpcflow: invalid scene: " << e.what() << "\n";
-    return 2;
+    return fail(bad_input, std::string("invalid scene: ") + e.what());
   }
 }
 }  // namespace
@@ -101,21 +231,26 @@ int main(int argc, char** argv) {
       "mpcflow: multiparticle collision dynamics (SRD) of solvent, vesicles and red blood cells in capillary flow.\n"
       "Units: cell size a = solvent mass m = kBT = 1. Scene keys are documented in configs/README.md.\n"
       "Kokkos options (--kokkos-threads=N, ...; --kokkos-help lists them) are accepted before the command."};
+  app.footer(exit_table);
   app.require_subcommand(1);
 
-  std::string scene, out = "runs/out";
-  std::vector<std::string> sets;
-  int64_t steps = 0;
-  bool quiet = false;
-  auto* run = app.add_subcommand("run", "Run a scene and write DIR/{scene.toml,summary.json,timeseries.csv,profile.csv}.\n"
+  RunOptions o;
+  auto* run = app.add_subcommand("run", "Run a scene into the run directory DIR: scene.toml, summary.json, timeseries.csv,\n"
+                                        "profile.csv, checkpoint (every run.checkpoint_every steps, at the end and on SIGINT/SIGTERM).\n"
                                         "Without SCENE, runs the default scene (configs/poiseuille_cylinder.toml).");
-  run->add_option("scene", scene, "scene file (TOML)")->check(CLI::ExistingFile);
-  run->add_option("--out,-o", out, "run directory to write (created; existing files replaced)")->capture_default_str();
-  run->add_option("--set,-s", sets, "override a scene key, e.g. --set solvent.gravity=0.01 (repeatable)");
-  run->add_option("--steps", steps, "sampled steps (overrides run.steps)")->check(CLI::PositiveNumber);
-  run->add_flag("--quiet,-q", quiet, "no progress or summary on stderr");
+  run->add_option("scene", o.scene, "scene file (TOML)")->check(CLI::ExistingFile);
+  run->add_option("--out,-o", o.out, "run directory: must not exist or be empty (see --overwrite)")->capture_default_str();
+  run->add_flag("--overwrite", o.overwrite, "write into a non-empty --out, replacing files of the same names");
+  run->add_option("--set,-s", o.sets, "override a scene key, e.g. --set solvent.gravity=0.01 (repeatable)");
+  run->add_option("--steps", o.steps, "sampled steps (overrides run.steps)");
+  run->add_option("--resume", o.resume, "continue the run in DIR from DIR/checkpoint to the end of its scene (same result, bit for bit)");
+  run->add_option("--from", o.from, "start from the state in DIR/checkpoint of another run, with SCENE and --set (keys that change "
+                                    "the system's size or topology are rejected); writes to --out");
+  run->add_flag("--quiet,-q", o.quiet, "no progress or summary on stderr");
 
-  auto* check = app.add_subcommand("check", "Validate a scene (with overrides) and print its size and SRD theory values.");
+  std::string scene;
+  std::vector<std::string> sets;
+  auto* check = app.add_subcommand("check", "Validate a scene (with overrides) and print its size, SRD theory values and warnings.");
   check->add_option("scene", scene, "scene file (TOML)")->check(CLI::ExistingFile);
   check->add_option("--set,-s", sets, "override a scene key (repeatable)");
 
@@ -126,10 +261,21 @@ int main(int argc, char** argv) {
   theory->add_option("--alpha", alpha, "rotation angle, degrees")->capture_default_str();
   theory->add_option("--kT", kT, "temperature")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
-  if (*run) return run_command(scene, out, sets, steps, quiet);
-  if (*check) return check_command(scene, sets);
-  const auto th = mpcflow::analysis::srd_theory(density, kT, dt, alpha * M_PI / 180.0);
-  std::cout << "eta = " << th.eta << "  (eta_kin = " << th.eta_kin << ", eta_col = " << th.eta_col << ")\nD = " << th.diffusion << "\n";
-  return 0;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and the usage hint
+    return bad_input;
+  }
+  try {
+    if (*run) return run_command(o);
+    if (*check) return check_command(scene, sets);
+    const auto th = mpcflow::analysis::srd_theory(density, kT, dt, alpha * M_PI / 180.0);
+    std::cout << "eta = " << th.eta << "  (eta_kin = " << th.eta_kin << ", eta_col = " << th.eta_col << ")\nD = " << th.diffusion << "\n";
+    return success;
+  } catch (const std::exception& e) {
+    return fail(internal_error, std::string("internal error: ") + e.what());
+  }
 }

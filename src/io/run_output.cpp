@@ -1,4 +1,7 @@
 #include "src/io/run_output.hpp"
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -14,6 +17,8 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
   nlohmann::json j;
   j["scene"] = s.run.name;
   j["steps"] = r.steps;
+  j["completed"] = r.steps_done == r.steps;
+  if (r.steps_done != r.steps) j["steps_done"] = r.steps_done;
   j["sampled_steps"] = s.run.steps;
   j["warmup_steps"] = s.run.warmup;
   j["precision"] = s.run.precision;
@@ -23,6 +28,8 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
   j["wall_time_s"] = r.wall_time_s;
   j["particle_steps_per_s"] = r.particle_steps_per_s;
   for (const auto& t : r.stage_times) j["stage_time_s"][t.name] = t.seconds;
+  j["warnings"] = nlohmann::json::array();
+  for (const auto& w : r.warnings) j["warnings"].push_back({{"id", w.id}, {"message", w.message}, {"values", w.values}});
   j["temperature"] = est(r.temperature);
   j["temperature"]["target"] = s.solvent.kT;
   j["viscosity_theory"] = {{"eta", r.eta_theory}, {"eta_kin", r.eta_kin_theory}, {"eta_col", r.eta_col_theory}};
@@ -51,6 +58,30 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     j["flow_rate"] = est({rho * area * r.mean_velocity.value, rho * area * r.mean_velocity.error});
   }
   return j;
+}
+
+void prepare_run_directory(const std::string& dir, bool overwrite) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(dir, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw RunDirectoryInUse("--out '" + dir + "' is a file, not a directory");
+    if (!overwrite && !fs::is_empty(dir, ec))
+      throw RunDirectoryInUse("--out '" + dir + "' is not empty (an earlier run's results?): choose a new directory, or "
+                              "pass --overwrite to replace its files");
+  } else if (!fs::create_directories(dir, ec) && ec) {
+    throw std::runtime_error("cannot create the run directory '" + dir + "': " + ec.message());
+  }
+  probe_run_directory(dir);
+}
+
+void probe_run_directory(const std::string& dir) {
+  const std::string probe = dir + "/.mpcflow-probe";
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  const bool ok = f && std::fputs("probe\n", f) >= 0;
+  if (f) std::fclose(f);
+  std::remove(probe.c_str());
+  if (!ok) throw std::runtime_error("cannot write into the run directory '" + dir + "': " + std::strerror(errno));
 }
 
 void write_run_directory(const std::string& dir, const Scene& s, const RunResult& r) {

@@ -60,6 +60,22 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     winner_ = View1<int64_t, Space>("membrane::flip_winner", n);
   }
   uint32_t substeps_done() const { return substep_; }
+  // What a checkpoint needs besides the state arrays: the RNG stream counters (substep, sweep,
+  // step), the flip totals, the volume ramp's start values and whether the network is on.
+  struct Counters {
+    uint32_t substep = 0, sweep = 0, step = 0;
+    membrane::FlipCount flips;
+    std::vector<double> v_start, v_target;
+    bool spring_network = false;
+    double k_el = 0;
+  };
+  Counters counters() const { return {substep_, sweep_, step_, flips_, v_start_, v_target_, m_.spring_network, m_.k_el}; }
+  void restore(const Counters& c) {
+    substep_ = c.substep; sweep_ = c.sweep; step_ = c.step; flips_ = c.flips;
+    v_start_ = c.v_start; v_target_ = c.v_target;
+    m_.spring_network = c.spring_network;
+    m_.k_el = c.k_el;
+  }
   // Flip proposals and acceptances summed over the sweeps done by step().
   const membrane::FlipCount& flips() const { return flips_; }
 

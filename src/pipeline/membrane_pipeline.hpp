@@ -9,7 +9,7 @@
 #include "src/analysis/membrane_shape.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/membrane_vtp.hpp"
-#include "src/pipeline/membrane_dynamics.hpp"
+#include "src/pipeline/membrane_checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
 #include "src/state/host_snapshot.hpp"
 
@@ -96,6 +96,25 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
     return out;
   }
 
+  void save_state(io::CheckpointWriter& w) const override {
+    save_membrane_state(w, state_, *dyn_);
+    save_records(w);
+  }
+  void load_state(const io::CheckpointReader& r, bool resume) override {
+    load_membrane_state(r, state_, *dyn_);
+    const bool network_on = dyn_->counters().spring_network;
+    if (resume) return load_records(r);
+    // a new run from this state: the network (if the old run froze one) stays, the new scene's
+    // k_el applies, and its records (time series, snapshots) start here
+    auto c = dyn_->counters();
+    c.k_el = section_.k_el;
+    dyn_->restore(c);
+    network_pending_ = section_.model == "rbc" && !network_on;
+    last_step_ = r.scalar<int64_t>("run.origin") + r.scalar<int64_t>("run.steps_done");
+    snapshots_.clear();
+    snapshot(last_step_);
+  }
+
   int n_particles() const override { return state_.n_vertices(); }
   const std::vector<StageTime>& stage_times() const override { return times_; }
   std::vector<double> positions_and_velocities() const override { return host_snapshot(state_.x, state_.v); }
@@ -119,6 +138,46 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
     return s;
   }
   void snapshot(int64_t step) { snapshots_.push_back({step, current()}); }
+  // The pipeline's records for its outputs: membrane_timeseries.csv so far and the snapshots.
+  void save_records(io::CheckpointWriter& w) const {
+    w.put_text("membrane.series_csv", series_.str());
+    w.put_scalar<int64_t>("membrane.last_step", last_step_);
+    w.put_scalar<int32_t>("membrane.network_pending", network_pending_);
+    std::vector<int64_t> steps;
+    std::vector<double> x, h;
+    std::vector<int32_t> tri;
+    for (const auto& [step, snap] : snapshots_) {
+      steps.push_back(step);
+      for (const auto& p : snap.mesh.x) x.insert(x.end(), p.begin(), p.end());
+      for (const auto& t : snap.mesh.triangles) tri.insert(tri.end(), t.begin(), t.end());
+      h.insert(h.end(), snap.curvature.begin(), snap.curvature.end());
+    }
+    w.put("membrane.snapshot_step", steps);
+    w.put("membrane.snapshot_x", x);
+    w.put("membrane.snapshot_triangles", tri);
+    w.put("membrane.snapshot_curvature", h);
+  }
+  void load_records(const io::CheckpointReader& r) {
+    series_.str(r.text("membrane.series_csv"));
+    series_.seekp(0, std::ios::end);
+    last_step_ = r.scalar<int64_t>("membrane.last_step");
+    network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
+    const auto steps = r.get<int64_t>("membrane.snapshot_step");
+    const auto x = r.get<double>("membrane.snapshot_x");
+    const auto tri = r.get<int32_t>("membrane.snapshot_triangles");
+    const auto h = r.get<double>("membrane.snapshot_curvature");
+    MembraneMesh shape = state_.to_mesh();  // offsets and sizes; positions and triangles from the file
+    const size_t nv = shape.x.size(), nt = shape.triangles.size();
+    if (x.size() != steps.size() * 3 * nv || tri.size() != steps.size() * 3 * nt || h.size() != steps.size() * nv)
+      throw io::CheckpointError(r.origin() + ": membrane snapshots of another mesh size");
+    snapshots_.clear();
+    for (size_t k = 0; k < steps.size(); ++k) {
+      Snap s{shape, std::vector<double>(h.begin() + k * nv, h.begin() + (k + 1) * nv)};
+      for (size_t i = 0; i < nv; ++i) s.mesh.x[i] = {x[3 * (k * nv + i)], x[3 * (k * nv + i) + 1], x[3 * (k * nv + i) + 2]};
+      for (size_t t = 0; t < nt; ++t) s.mesh.triangles[t] = {tri[3 * (k * nt + t)], tri[3 * (k * nt + t) + 1], tri[3 * (k * nt + t) + 2]};
+      snapshots_.push_back({steps[k], std::move(s)});
+    }
+  }
   static void write_snapshot(const std::string& dir, int64_t step, const Snap& s) {
     std::ostringstream name;
     name << dir << "/membrane_" << std::setw(9) << std::setfill('0') << step << ".vtp";

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "src/analysis/membrane_shape.hpp"
+#include "src/io/checkpoint.hpp"
 #include "src/scene/scene.hpp"
 
 namespace mpcflow {
@@ -51,6 +52,12 @@ class Pipeline {
   virtual std::vector<double> positions_and_velocities() const = 0;  // host copy, for tests
   // Files a pipeline writes itself into the run directory (membrane snapshots).
   virtual void write_outputs(const std::string& /*dir*/) const {}
+  // Checkpoints (docs/checkpoint.md): every array the trajectory depends on, by name. With
+  // `resume`, load also restores what the pipeline records for its own outputs (a resumed run
+  // rewrites them whole); without it (a run started from another run's state) those start anew.
+  // The run loop's accumulators are saved by RunLoop.
+  virtual void save_state(io::CheckpointWriter& w) const = 0;
+  virtual void load_state(const io::CheckpointReader& r, bool resume) = 0;
 };
 
 // Builds the pipeline for the scene on the default execution space (OpenMP here, CUDA in a

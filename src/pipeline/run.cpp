@@ -4,6 +4,7 @@
 #include "src/analysis/poiseuille_fit.hpp"
 #include "src/analysis/srd_theory.hpp"
 #include <map>
+#include <sstream>
 
 namespace mpcflow {
 namespace {
@@ -61,56 +62,83 @@ void check_sample(const Sample& s, int64_t step, const Scene& scene) {
 }
 }  // namespace
 
-RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress) {
-  RunResult res;
-  res.n_particles = pipe.n_particles();
-  const int64_t total = scene.run.warmup + scene.run.steps;
-  const int B = scene.run.blocks;
-  const double dq = scene.output.profile_bin;
-  std::vector<std::vector<std::array<double, 2>>> block_profile(B);
-  std::vector<double> temps, vzs;
-  std::vector<int> sample_block;
-  std::vector<std::vector<MembraneSample>> membrane_samples;
+RunLoop::RunLoop(const Scene& scene, Pipeline& pipeline, int64_t origin)
+    : scene_(scene), pipe_(pipeline), origin_(origin), block_profile_(scene.run.blocks) {}
+
+bool RunLoop::run(const std::function<bool(int64_t)>& after_step, const Progress& progress) {
+  const int64_t total = total_steps(), first = done_;
+  const int B = scene_.run.blocks;
   Kokkos::Timer timer;
   double last_report = 0;
-  for (int64_t step = 0; step < total; ++step) {
-    pipe.advance(uint32_t(step));
-    const int64_t sampled = step - scene.run.warmup;
-    if (sampled >= 0 && sampled % scene.run.sample_every == 0) {
-      const Sample s = pipe.sample();
-      check_sample(s, step, scene);
-      res.series.push_back({step, s.temperature, s.momentum[0], s.momentum[1], s.momentum[2], s.mean_vz});
-      temps.push_back(s.temperature);
-      vzs.push_back(s.mean_vz);
-      if (!s.membranes.empty()) membrane_samples.push_back(s.membranes);
-      const int b = int(std::min<int64_t>(B - 1, sampled * B / scene.run.steps));
-      auto& acc = block_profile[b];
+  auto account = [&] {
+    wall_time_s_ += timer.seconds();
+    timed_steps_ += done_ - first;
+  };
+  while (done_ < total) {
+    const int64_t step = origin_ + done_;
+    pipe_.advance(uint32_t(step));
+    const int64_t sampled = done_ - scene_.run.warmup;
+    if (sampled >= 0 && sampled % scene_.run.sample_every == 0) {
+      const Sample s = pipe_.sample();
+      check_sample(s, step, scene_);
+      series_.push_back({step, s.temperature, s.momentum[0], s.momentum[1], s.momentum[2], s.mean_vz});
+      temps_.push_back(s.temperature);
+      vzs_.push_back(s.mean_vz);
+      if (!s.membranes.empty()) membrane_samples_.push_back(s.membranes);
+      const int b = int(std::min<int64_t>(B - 1, sampled * B / scene_.run.steps));
+      auto& acc = block_profile_[b];
       if (acc.empty()) acc.assign(s.profile.size(), {0.0, 0.0});
       for (size_t k = 0; k < s.profile.size(); ++k) {
         acc[k][0] += s.profile[k][0];
         acc[k][1] += s.profile[k][1];
       }
     }
+    ++done_;
     if (progress && timer.seconds() - last_report > 0.5) {
       last_report = timer.seconds();
-      progress(step + 1, total, (step + 1) / last_report);
+      progress(done_, total, (done_ - first) / last_report);
+    }
+    if (done_ < total && after_step && after_step(done_)) {
+      account();
+      return false;
     }
   }
-  pipe.check_state(total - 1);
-  res.wall_time_s = timer.seconds();
-  res.steps = total;
-  res.particle_steps_per_s = double(res.n_particles) * total / res.wall_time_s;
-  res.stage_times = pipe.stage_times();
+  pipe_.check_state(origin_ + total - 1);
+  account();
+  return true;
+}
+
+RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress) {
+  RunLoop loop(scene, pipe);
+  loop.run({}, progress);
+  return loop.result();
+}
+
+RunResult RunLoop::result() const {
+  const Scene& scene = scene_;
+  const int B = scene.run.blocks;
+  const double dq = scene.output.profile_bin;
+  const auto& block_profile = block_profile_;
+  const auto& temps = temps_;
+  RunResult res;
+  res.n_particles = pipe_.n_particles();
+  res.wall_time_s = wall_time_s_;
+  res.steps = total_steps();
+  res.steps_done = done_;
+  res.warnings = scene_warnings(scene);
+  res.particle_steps_per_s = wall_time_s_ > 0 ? double(res.n_particles) * timed_steps_ / wall_time_s_ : 0.0;
+  res.stage_times = pipe_.stage_times();
+  res.series = series_;
   res.temperature = analysis::block_average(temps, B);
-  res.mean_velocity = analysis::block_average(vzs, B);
-  res.membranes = membrane_results(membrane_samples, B);
+  res.mean_velocity = analysis::block_average(vzs_, B);
+  res.membranes = membrane_results(membrane_samples_, B);
 
   const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
                                        scene.solvent.alpha_deg * M_PI / 180.0);
   res.eta_theory = th.eta;
   res.eta_kin_theory = th.eta_kin;
   res.eta_col_theory = th.eta_col;
-  if (!scene.flow()) return res;
+  if (!scene.flow() || temps.empty()) return res;  // no samples yet: an interrupted warm-up
 
   const bool cyl = scene.wall.type == "cylinder";
   const FitGeometry geom{cyl ? 4.0 : 2.0, cyl ? scene.wall.radius : scene.wall.width / 2, scene.box.ly / 2, cyl};
@@ -154,5 +182,84 @@ RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress
                            analysis::mean_and_error(vb).error, vth});
   }
   return res;
+}
+
+void RunLoop::save(io::CheckpointWriter& w) const {
+  w.put_scalar<int64_t>("run.origin", origin_);
+  w.put_scalar<int64_t>("run.steps_done", done_);
+  std::vector<int64_t> steps;
+  std::vector<double> values;
+  for (const auto& p : series_) {
+    steps.push_back(p.step);
+    values.insert(values.end(), {p.temperature, p.px, p.py, p.pz, p.mean_vz});
+  }
+  w.put("run.series.step", steps);
+  w.put("run.series.values", values);
+  w.put("run.temperature", temps_);
+  w.put("run.mean_vz", vzs_);
+  std::vector<int64_t> bins;
+  std::vector<double> sums;
+  for (const auto& acc : block_profile_) {
+    bins.push_back(int64_t(acc.size()));
+    for (const auto& b : acc) sums.insert(sums.end(), {b[0], b[1]});
+  }
+  w.put("run.profile.bins", bins);
+  w.put("run.profile.sums", sums);
+  // membrane samples: only what the block averages use
+  std::vector<int64_t> per_sample;
+  std::vector<double> m;
+  std::string classes;
+  for (const auto& s : membrane_samples_) {
+    per_sample.push_back(int64_t(s.size()));
+    for (const auto& x : s) {
+      m.insert(m.end(), {x.shape.area, x.shape.volume, x.shape.reduced_volume, x.shape.asphericity, x.bending_energy});
+      classes += x.shape.shape_class + "\n";
+    }
+  }
+  w.put("run.membrane.count", per_sample);
+  w.put("run.membrane.values", m);
+  w.put_text("run.membrane.classes", classes);
+}
+
+void RunLoop::load(const io::CheckpointReader& r) {
+  auto bad = [&](const std::string& what) { throw io::CheckpointError(r.origin() + ": inconsistent run record (" + what + ")"); };
+  origin_ = r.scalar<int64_t>("run.origin");
+  done_ = r.scalar<int64_t>("run.steps_done");
+  if (done_ < 0 || done_ > total_steps()) bad("steps done " + std::to_string(done_) + " of " + std::to_string(total_steps()));
+  const auto steps = r.get<int64_t>("run.series.step");
+  const auto values = r.get<double>("run.series.values");
+  temps_ = r.get<double>("run.temperature");
+  vzs_ = r.get<double>("run.mean_vz");
+  if (values.size() != 5 * steps.size() || temps_.size() != steps.size() || vzs_.size() != steps.size()) bad("series lengths");
+  series_.clear();
+  for (size_t i = 0; i < steps.size(); ++i)
+    series_.push_back({steps[i], values[5 * i], values[5 * i + 1], values[5 * i + 2], values[5 * i + 3], values[5 * i + 4]});
+  const auto bins = r.get<int64_t>("run.profile.bins");
+  const auto sums = r.get<double>("run.profile.sums");
+  if (int(bins.size()) != scene_.run.blocks) bad(std::to_string(bins.size()) + " profile blocks, the scene has " + std::to_string(scene_.run.blocks));
+  size_t at = 0;
+  for (size_t b = 0; b < bins.size(); ++b) {
+    if (bins[b] < 0 || at + 2 * size_t(bins[b]) > sums.size()) bad("profile sums");
+    block_profile_[b].assign(size_t(bins[b]), {0.0, 0.0});
+    for (auto& x : block_profile_[b]) { x = {sums[at], sums[at + 1]}; at += 2; }
+  }
+  if (at != sums.size()) bad("profile sums");
+  const auto per_sample = r.get<int64_t>("run.membrane.count");
+  const auto m = r.get<double>("run.membrane.values");
+  std::istringstream classes(r.text("run.membrane.classes"));
+  membrane_samples_.clear();
+  at = 0;
+  for (int64_t n : per_sample) {
+    if (n < 0 || at + 5 * size_t(n) > m.size()) bad("membrane samples");
+    std::vector<MembraneSample> s(static_cast<size_t>(n));
+    for (auto& x : s) {
+      x.shape.area = m[at]; x.shape.volume = m[at + 1]; x.shape.reduced_volume = m[at + 2];
+      x.shape.asphericity = m[at + 3]; x.bending_energy = m[at + 4];
+      at += 5;
+      if (!std::getline(classes, x.shape.shape_class)) bad("membrane shape classes");
+    }
+    membrane_samples_.push_back(std::move(s));
+  }
+  if (at != m.size()) bad("membrane samples");
 }
 }  // namespace mpcflow

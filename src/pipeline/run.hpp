@@ -4,7 +4,9 @@
 #include <string>
 #include <vector>
 #include "src/analysis/block_average.hpp"
+#include "src/io/checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/scene/scene_warnings.hpp"
 
 namespace mpcflow {
 struct SeriesPoint {
@@ -20,7 +22,9 @@ struct MembraneResult {
   std::string shape_class;
 };
 struct RunResult {
-  int64_t steps = 0;  // total steps run (warm-up + sampled)
+  int64_t steps = 0;  // total steps of the scene (warm-up + sampled)
+  int64_t steps_done = 0;  // fewer than steps for an interrupted run
+  std::vector<SceneWarning> warnings;
   int n_particles = 0;
   double wall_time_s = 0;
   double particle_steps_per_s = 0;
@@ -37,5 +41,37 @@ struct RunResult {
 
 // progress(step, total, steps_per_s) is called about twice per second when set.
 using Progress = std::function<void(int64_t, int64_t, double)>;
+
+// The step loop and its accumulators (time series, block sums of the profile, membrane
+// samples). save/load put all of them in a checkpoint, so a run resumed at any step (in the
+// warm-up, inside a block) ends with the same bytes as one never stopped.
+class RunLoop {
+ public:
+  // `origin`: the absolute step the run starts at (the RNG's step counter): 0, or for a run
+  // started from another run's state, the step that state was reached at.
+  RunLoop(const Scene& scene, Pipeline& pipeline, int64_t origin = 0);
+  // Runs steps until the scene's end, or until after_step(steps_done) returns true (it is
+  // called after every step). Returns true when the run is complete.
+  bool run(const std::function<bool(int64_t)>& after_step = {}, const Progress& progress = {});
+  int64_t steps_done() const { return done_; }
+  int64_t total_steps() const { return scene_.run.warmup + scene_.run.steps; }
+  int64_t origin() const { return origin_; }
+  // Results from the samples so far (all of them once the run is complete).
+  RunResult result() const;
+  void save(io::CheckpointWriter& w) const;
+  void load(const io::CheckpointReader& r);
+
+ private:
+  const Scene& scene_;
+  Pipeline& pipe_;
+  int64_t origin_, done_ = 0;
+  double wall_time_s_ = 0;
+  int64_t timed_steps_ = 0;  // steps run by this process (throughput)
+  std::vector<SeriesPoint> series_;
+  std::vector<double> temps_, vzs_;
+  std::vector<std::vector<std::array<double, 2>>> block_profile_;  // per block, per bin {count, sum v_z}
+  std::vector<std::vector<MembraneSample>> membrane_samples_;
+};
+
 RunResult run_scene(const Scene& scene, Pipeline& pipeline, const Progress& progress = {});
 }  // namespace mpcflow

@@ -9,6 +9,7 @@
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
+#include "src/io/checkpoint_views.hpp"
 #include "src/pipeline/pipeline.hpp"
 #include "src/state/host_snapshot.hpp"
 #include "src/state/solvent_state.hpp"
@@ -74,6 +75,15 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
       for (size_t k = 0; k < h.extent(0); ++k) out.profile[k] = {h(k, 0), h(k, 1)};
     });
     return out;
+  }
+
+  void save_state(io::CheckpointWriter& w) const override {
+    io::put_view(w, "solvent.x", state_.x);
+    io::put_view(w, "solvent.v", state_.v);
+  }
+  void load_state(const io::CheckpointReader& r, bool) override {
+    io::get_view(r, "solvent.x", state_.x);
+    io::get_view(r, "solvent.v", state_.v);
   }
 
   int n_particles() const override { return state_.size(); }

@@ -13,11 +13,54 @@ std::string num(double x) {
 
 void check_divides(const std::string& key, double length, double cell) {
   const double n = length / cell;
+  if (!(n < double(int64_t(1) << 31)))
+    throw SceneError("scene key '" + key + "' = " + num(length) + ": " + num(n) + " cells of box.cell = " + num(cell) +
+                     " along it; at most 2^31 - 1 allowed");
   if (std::fabs(n - std::round(n)) > 1e-9 * n || std::round(n) < 1)
     throw SceneError("scene key '" + key + "' = " + num(length) + ": must be a positive multiple of box.cell = " +
                      num(cell));
 }
+// initialize_solvent places each particle by rejection in the box, giving up after 1000 tries;
+// the fluid's share f of the box must make a failure among N particles negligible:
+// N (1 - f)^1000 < 1e-9.
+void check_placement(const Scene& s) {
+  const double f = s.fluid_volume() / (s.box.lx * s.box.ly * s.box.lz);
+  const double need = 1 - std::pow(1e-9 / double(s.n_particles()), 1e-3);
+  if (f < need) {
+    const std::string key = s.wall.type == "cylinder" ? "wall.radius" : "wall.width";
+    throw SceneError("scene key '" + key + "' = " + num(s.wall.type == "cylinder" ? s.wall.radius : s.wall.width) + ": the fluid fills " +
+                     num(100 * f) + "% of the box; placing " + std::to_string(s.n_particles()) + " particles needs >= " +
+                     num(100 * need) + "% (shrink box.lx, box.ly or widen the channel)");
+  }
+}
 }  // namespace
+
+void check_same_system(const Scene& from, const Scene& to) {
+  auto same = [](const std::string& key, const auto& a, const auto& b) {
+    if (a == b) return;
+    std::ostringstream o;
+    o << "scene key '" << key << "' = " << b << " differs from the state's " << a
+      << ": a run started --from another run's state may not change the system's size or topology";
+    throw SceneError(o.str());
+  };
+  same("box.lx", from.box.lx, to.box.lx);
+  same("box.ly", from.box.ly, to.box.ly);
+  same("box.lz", from.box.lz, to.box.lz);
+  same("box.cell", from.box.cell, to.box.cell);
+  same("run.precision", from.run.precision, to.run.precision);
+  same("[solvent] section present", from.solvent_enabled, to.solvent_enabled);
+  same("[membrane] section present", from.membrane.enabled, to.membrane.enabled);
+  if (from.solvent_enabled) {
+    same("solvent.density", from.solvent.density, to.solvent.density);
+    same("wall.type", from.wall.type, to.wall.type);
+    if (from.wall.type == "cylinder") same("wall.radius", from.wall.radius, to.wall.radius);
+    if (from.wall.type == "slit") same("wall.width", from.wall.width, to.wall.width);
+  }
+  if (from.membrane.enabled) {
+    same("membrane.vertices", from.membrane.vertices, to.membrane.vertices);
+    same("membrane.model", from.membrane.model, to.membrane.model);
+  }
+}
 
 double Scene::fluid_volume() const {
   if (wall.type == "cylinder") return M_PI * wall.radius * wall.radius * box.lz;
@@ -44,6 +87,7 @@ Scene parse_scene(const toml::table& table) {
   r.reorder_every = int(in.integer("run.reorder_every", r.reorder_every, 0, 1000000));
   r.blocks = int(in.integer("run.blocks", r.blocks, 2, 1000));
   r.sync_every = int(in.integer("run.sync_every", r.sync_every, 0, 100000));
+  r.checkpoint_every = in.integer("run.checkpoint_every", r.checkpoint_every, 0, int64_t(1) << 40);
   r.precision = in.choice("run.precision", r.precision, {"double", "float"});
 
   auto& b = s.box;
@@ -72,6 +116,11 @@ Scene parse_scene(const toml::table& table) {
   w.virtual_particles = in.choice("wall.virtual_particles", w.virtual_particles, {"mirror", "fill", "none"});
   // The grid shift moves cells by up to one cell size; a cell must never hold fluid from both
   // sides of the periodic image of the wall, so the box keeps a margin of two cells.
+  if ((w.type == "cylinder" && w.radius < b.cell) || (w.type == "slit" && w.width < b.cell)) {
+    const std::string key = w.type == "cylinder" ? "wall.radius" : "wall.width";
+    throw SceneError("scene key '" + key + "' = " + num(w.type == "cylinder" ? w.radius : w.width) +
+                     ": the fluid must span at least one collision cell, box.cell = " + num(b.cell));
+  }
   if (w.type == "cylinder") {
     const double need = 2 * w.radius + 2 * b.cell;
     if (b.lx < need || b.ly < need)
@@ -93,6 +142,7 @@ Scene parse_scene(const toml::table& table) {
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
   }
+  if (s.solvent_enabled) check_placement(s);
   return s;
 }
 

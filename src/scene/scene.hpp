@@ -18,6 +18,7 @@ struct RunSection {
   int reorder_every = 20;    // physical reordering of the SoA arrays into cell order (0: never)
   int blocks = 10;           // block averages for error bars
   int sync_every = 0;        // stage timing and escape checks every n steps (0: 1 on host, 16 on a GPU)
+  int64_t checkpoint_every = 10000;  // DIR/checkpoint every n steps (0: only at the end and on a signal)
   std::string precision = "double";
 };
 struct BoxSection {
@@ -65,4 +66,7 @@ struct Scene {
 };
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text);
+// A run started from another run's state (`--from`) may change any key but those that fix the
+// number, type or arrangement of the state's arrays; throws SceneError naming the first.
+void check_same_system(const Scene& from, const Scene& to);
 }  // namespace mpcflow

@@ -1,0 +1,56 @@
+#pragma once
+// The membrane part of a checkpoint (docs/checkpoint.md), kept apart from the pipelines so that
+// the standalone and the coupled pipeline share it: positions, velocities, forces and energies
+// of the last force evaluation, volumes and target volumes, the triangles (flips change them;
+// the rest of the topology is rebuilt from them), the RBC spring network, and the dynamics'
+// counters. Arrays are named membrane.*.
+#include "src/io/checkpoint_views.hpp"
+#include "src/pipeline/membrane_dynamics.hpp"
+
+namespace mpcflow {
+// The fixed-size arrays, by name (save and load walk the same list).
+template <class State, class F> void membrane_arrays(State& s, F&& f) {
+  f("membrane.x", s.x);
+  f("membrane.v", s.v);
+  f("membrane.f", s.f);
+  f("membrane.energy", s.energy);
+  f("membrane.volume", s.volume);
+  f("membrane.volume0", s.volume0);
+  f("membrane.triangles", s.topo.triangles);
+}
+
+template <class Real, class Space>
+void save_membrane_state(io::CheckpointWriter& w, const MembraneState<Real, Space>& s, const MembraneDynamics<Real, Space>& dyn) {
+  membrane_arrays(s, [&](const char* name, const auto& v) { io::put_view(w, name, v); });
+  io::put_view(w, "membrane.spring_offset", s.springs.offset);
+  io::put_view(w, "membrane.spring_partner", s.springs.partner);
+  const auto c = dyn.counters();
+  w.put<uint32_t>("membrane.counters", std::vector<uint32_t>{c.substep, c.sweep, c.step, uint32_t(c.spring_network)});
+  w.put<int32_t>("membrane.flips", std::vector<int32_t>{c.flips.proposed, c.flips.accepted});
+  w.put("membrane.ramp_start", c.v_start);
+  w.put("membrane.ramp_target", c.v_target);
+  w.put_scalar("membrane.k_el", c.k_el);
+}
+
+// Into a state built for the same scene (same vertex and triangle counts; checked).
+template <class Real, class Space>
+void load_membrane_state(const io::CheckpointReader& r, MembraneState<Real, Space>& s, MembraneDynamics<Real, Space>& dyn) {
+  membrane_arrays(s, [&](const char* name, const auto& v) { io::get_view(r, name, v); });
+  s.springs.offset = io::get_view_sized<View1<int, Space>>(r, "membrane.spring_offset", "membrane::spring_offset");
+  s.springs.partner = io::get_view_sized<View1<int, Space>>(r, "membrane.spring_partner", "membrane::spring_partner");
+  if (!membrane::rebuild_topology(Space(), s.topo, s.n_vertices()))
+    throw io::CheckpointError(r.origin() + ": the membrane triangles in the checkpoint are not a closed surface");
+  const auto k = r.get<uint32_t>("membrane.counters");
+  const auto f = r.get<int32_t>("membrane.flips");
+  if (k.size() != 4 || f.size() != 2) throw io::CheckpointError(r.origin() + ": membrane counters of another version");
+  typename MembraneDynamics<Real, Space>::Counters c;
+  c.substep = k[0]; c.sweep = k[1]; c.step = k[2]; c.spring_network = k[3] != 0;
+  c.flips.proposed = f[0]; c.flips.accepted = f[1];
+  c.v_start = r.get<double>("membrane.ramp_start");
+  c.v_target = r.get<double>("membrane.ramp_target");
+  c.k_el = r.scalar<double>("membrane.k_el");
+  if (c.spring_network && s.springs.offset.extent(0) == 0)
+    throw io::CheckpointError(r.origin() + ": the spring network is on but the checkpoint holds none");
+  dyn.restore(c);
+}
+}  // namespace mpcflow

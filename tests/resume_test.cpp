@@ -1,0 +1,145 @@
+// Exact restart: a run stopped at any step (in the warm-up, inside a block, mid volume ramp),
+// saved to a checkpoint and continued by a new pipeline -- on the other backend -- ends with
+// the same bytes as the run never stopped: final checkpoint (state arrays and accumulators),
+// summary.json (less timing), timeseries.csv, profile.csv and the membrane outputs.
+#include <gtest/gtest.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include "src/io/run_output.hpp"
+#include "src/pipeline/run_checkpoint.hpp"
+
+using namespace mpcflow;
+namespace fs = std::filesystem;
+
+namespace {
+const char* solvent_scene = R"(
+[run]
+seed = 5
+warmup = 12
+steps = 30
+sample_every = 4
+blocks = 3
+reorder_every = 5
+[box]
+lx = 8
+ly = 8
+lz = 4
+[solvent]
+density = 5
+gravity = 0.01
+[wall]
+type = "cylinder"
+radius = 3
+)";
+const char* membrane_scene = R"(
+[run]
+seed = 9
+warmup = 6
+steps = 16
+sample_every = 2
+blocks = 2
+[membrane]
+vertices = 42
+area = 60
+volume = 30
+volume_ramp_steps = 10
+snapshot_every = 5
+)";
+
+using Maker = std::unique_ptr<Pipeline> (*)(const Scene&);
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Everything a finished run leaves, timing removed; files by name.
+std::map<std::string, std::string> outcome(const Scene& s, const RunLoop& loop, const Pipeline& p, const std::string& tag) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("mpcflow_resume_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const RunResult r = loop.result();
+  io::write_run_directory(dir.string(), s, r);
+  p.write_outputs(dir.string());
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename().string()] = slurp(e.path());
+  auto j = io::summary_json(s, r);
+  for (const char* k : {"wall_time_s", "particle_steps_per_s", "stage_time_s", "execution_space", "threads"}) j.erase(k);
+  files["summary.json"] = j.dump(2);
+  files["checkpoint"] = run_checkpoint(s, loop, p).bytes();
+  fs::remove_all(dir);
+  return files;
+}
+
+std::map<std::string, std::string> uninterrupted(const Scene& s, Maker make) {
+  auto p = make(s);
+  RunLoop loop(s, *p);
+  EXPECT_TRUE(loop.run());
+  return outcome(s, loop, *p, "whole");
+}
+
+// Stops after `stop_at` steps on `first`, continues from the checkpoint's bytes on `second`;
+// returns the outcome and (in `state`) the final positions and velocities.
+std::map<std::string, std::string> resumed(const Scene& s, int64_t stop_at, Maker first, Maker second,
+                                           std::vector<double>* state = nullptr) {
+  std::string bytes;
+  {
+    auto p = first(s);
+    RunLoop loop(s, *p);
+    EXPECT_FALSE(loop.run([&](int64_t done) { return done == stop_at; }));
+    EXPECT_EQ(loop.steps_done(), stop_at);
+    bytes = run_checkpoint(s, loop, *p).bytes();
+  }
+  const io::CheckpointReader r(bytes, "test checkpoint");
+  const Scene s2 = checkpoint_scene(r);
+  auto p = second(s2);
+  RunLoop loop(s2, *p);
+  p->load_state(r, true);
+  loop.load(r);
+  EXPECT_TRUE(loop.run());
+  if (state) *state = p->positions_and_velocities();
+  return outcome(s2, loop, *p, "resumed");
+}
+
+void expect_same(const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b, int64_t at) {
+  ASSERT_EQ(a.size(), b.size()) << "resumed at " << at << ": different files";
+  for (const auto& [name, bytes] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(bytes == b.at(name)) << name << " differs after resuming at step " << at;
+  }
+}
+
+// Same backend: every file bit for bit, on Serial and on OpenMP. Across backends the trajectory
+// is the same bit for bit, but the observables' parallel reductions (temperature, momentum) sum
+// in another order, so there the final state arrays are compared.
+void check_resume(const Scene& s, const std::vector<int64_t>& stops) {
+  for (Maker make : {make_serial_pipeline, make_pipeline}) {
+    const auto whole = uninterrupted(s, make);
+    for (int64_t k : stops) expect_same(whole, resumed(s, k, make, make), k);
+  }
+  auto p = make_pipeline(s);
+  RunLoop loop(s, *p);
+  loop.run();
+  std::vector<double> a, b;
+  resumed(s, stops.front(), make_pipeline, make_serial_pipeline, &a);
+  resumed(s, stops.back(), make_serial_pipeline, make_pipeline, &b);
+  EXPECT_TRUE(a == p->positions_and_velocities()) << "OpenMP -> Serial at step " << stops.front();
+  EXPECT_TRUE(b == p->positions_and_velocities()) << "Serial -> OpenMP at step " << stops.back();
+}
+}  // namespace
+
+// warm-up 12 + 30 sampled steps in 3 blocks of 10, a sample every 4: stops in the warm-up, at its
+// end, inside block 1 between samples, on a sample step and in the last block.
+TEST(Resume, SolventIsBitIdentical) { check_resume(load_scene("", {}, solvent_scene), {1, 5, 12, 23, 24, 37}); }
+TEST(Resume, SolventFloatIsBitIdentical) { check_resume(load_scene("", {"run.precision=\"float\""}, solvent_scene), {7, 29}); }
+
+// warm-up 6 + 16 steps, ramp over 10 steps, flips every step, snapshots every 5: stops mid-ramp
+// in the warm-up, after a snapshot, inside a block.
+TEST(Resume, MembraneIsBitIdentical) { check_resume(load_scene("", {}, membrane_scene), {3, 5, 9, 15}); }
+// RBC: the network is frozen at step 8; stops before and after.
+TEST(Resume, RbcNetworkIsBitIdentical) {
+  check_resume(load_scene("", {"membrane.model=\"rbc\"", "membrane.network_step=8"}, membrane_scene), {4, 12});
+}
