@@ -57,3 +57,25 @@ TEST(Scene, OverrideParsesBareWordsAsStrings) {
   EXPECT_EQ(load_scene("", {"wall.type=slit", "wall.width=12"}, base).wall.type, "slit");
   EXPECT_THROW(load_scene("", {"novalue"}, base), SceneError);
 }
+
+// Walls too thin for the fluid: was an uncaught exception from the particle placement (status 134).
+TEST(Scene, RejectsWallThinnerThanACell) { expect_error("wall.radius=0.5", {"wall.radius", "0.5", "one collision cell"}); }
+TEST(Scene, RejectsFluidTooSmallToPlace) {
+  // R = 1 in a 20 x 20 box: the fluid is 0.79% of the box; 314 particles need >= 2.6%
+  expect_error("wall.radius=1", {"wall.radius", "fills 0.785398% of the box", "needs >= 2.61", "needs >="});
+}
+TEST(Scene, RejectsCellsBeyondTheIndexRange) { expect_error("box.cell=1e-300", {"box.lx", "at most 2^31 - 1"}); }
+
+// --from: keys that change the state's arrays are rejected, others (the flow) are not.
+TEST(Scene, FromAnotherStateKeepsTheSystem) {
+  const Scene from = load_scene("", {}, base);
+  EXPECT_NO_THROW(check_same_system(from, load_scene("", {"solvent.gravity=0.01", "run.steps=50", "run.seed=3"}, base)));
+  for (const char* k : {"box.lz=12", "solvent.density=5", "wall.radius=7", "run.precision=\"float\"", "wall.type=slit"}) {
+    try {
+      check_same_system(from, load_scene("", {k}, base));
+      ADD_FAILURE() << k << " accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(k).substr(0, std::string(k).find('='))), std::string::npos) << e.what();
+    }
+  }
+}
