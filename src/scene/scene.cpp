@@ -1,6 +1,8 @@
 #include "src/scene/scene.hpp"
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include "src/scene/scene_warnings.hpp"
 #include "src/scene/toml_reader.hpp"
 
 namespace mpcflow {
@@ -31,6 +33,23 @@ void check_placement(const Scene& s) {
     throw SceneError("scene key '" + key + "' = " + num(s.wall.type == "cylinder" ? s.wall.radius : s.wall.width) + ": the fluid fills " +
                      num(100 * f) + "% of the box; placing " + std::to_string(s.n_particles()) + " particles needs >= " +
                      num(100 * need) + "% (shrink box.lx, box.ly or widen the channel)");
+  }
+}
+// The stream wraps a position into the box with one conditional step (math::wrap), valid for a
+// displacement below one box length: a particle at 10 thermal speeds (a probability ~1e-21 per
+// particle and step) plus the Poiseuille centre velocity must move less than half the shortest
+// box length per step.
+void check_stream_displacement(const Scene& s) {
+  const double l_min = std::min({s.box.lx, s.box.ly, s.box.lz});
+  const double v_fast = 10 * std::sqrt(s.solvent.kT) + expected_centre_velocity(s);
+  const double step = (v_fast + std::fabs(s.solvent.gravity) * s.solvent.dt) * s.solvent.dt;
+  if (step > l_min / 2) {
+    const double g = std::fabs(s.solvent.gravity);  // largest dt with (v_fast + g dt) dt = l_min / 2
+    const double dt_max = g > 0 ? (std::sqrt(v_fast * v_fast + 2 * g * l_min) - v_fast) / (2 * g) : l_min / 2 / v_fast;
+    throw SceneError("scene key 'solvent.dt' = " + num(s.solvent.dt) + ": a particle at 10 thermal speeds plus the flow moves " + num(step) +
+                     " a per step, more than half the shortest box length (" + num(l_min) +
+                     "); streaming wraps positions once per step: allowed is solvent.dt <= " + num(dt_max) +
+                     " here (or a larger box, or a lower solvent.kT)");
   }
 }
 }  // namespace
@@ -133,6 +152,11 @@ Scene parse_scene(const toml::table& table) {
                        " (box.ly is " + num(b.ly) + ")");
   }
   s.output.profile_bin = in.real("output.profile_bin", s.output.profile_bin, Range{0.0, 100.0, true, false});
+  // one bin per profile_bin across the radius (cylinder) or the box's y (slit, bulk)
+  const double span = w.type == "cylinder" ? w.radius : b.ly, bins = span / s.output.profile_bin;
+  if (bins > 1e6)
+    throw SceneError("scene key 'output.profile_bin' = " + num(s.output.profile_bin) + ": " + num(bins) + " profile bins across " +
+                     num(span) + "; at most 1e6 allowed");
   parse_membrane_section(in, s.membrane);
   s.solvent_enabled = !s.membrane.enabled || in.has_section("solvent");
   if (s.membrane.enabled && (s.solvent_enabled || s.flow()))
@@ -142,7 +166,10 @@ Scene parse_scene(const toml::table& table) {
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
   }
-  if (s.solvent_enabled) check_placement(s);
+  if (s.solvent_enabled) {
+    check_placement(s);
+    check_stream_displacement(s);
+  }
   return s;
 }
 

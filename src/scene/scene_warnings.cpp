@@ -35,14 +35,18 @@ double slowest_viscous_time(const Scene& s) {
   return 0;
 }
 
+double expected_centre_velocity(const Scene& s) {
+  const double rho_g = s.solvent.density * s.solvent.gravity / std::pow(s.box.cell, 3);
+  if (s.wall.type == "cylinder") return std::fabs(rho_g * s.wall.radius * s.wall.radius / (4 * eta_of(s)));
+  if (s.wall.type == "slit") return std::fabs(rho_g * s.wall.width * s.wall.width / (8 * eta_of(s)));
+  return 0;
+}
+
 std::vector<SceneWarning> scene_warnings(const Scene& s) {
   std::vector<SceneWarning> out;
   if (s.solvent_enabled && s.flow()) {
-    const double rho_g = s.solvent.density * s.solvent.gravity / std::pow(s.box.cell, 3), eta = eta_of(s);
     const bool cyl = s.wall.type == "cylinder";
-    // Poiseuille centre velocity: rho g R^2 / (4 eta) (cylinder), rho g d^2 / (8 eta) (slit)
-    const double v_centre = std::fabs(cyl ? rho_g * s.wall.radius * s.wall.radius / (4 * eta)
-                                          : rho_g * s.wall.width * s.wall.width / (8 * eta));
+    const double v_centre = expected_centre_velocity(s);
     const double c = srd_sound_speed(s.solvent.kT), mach = v_centre / c;
     if (mach > mach_limit)
       out.push_back({"mach", "Mach number " + num(mach) + " of the expected centre velocity " + num(v_centre) +

@@ -18,6 +18,9 @@ double srd_sound_speed(double kT);
 // Decay time of the slowest viscous mode of the channel: R^2 rho / (j01^2 eta) in a cylinder
 // (j01 = 2.405, the first zero of J0), d^2 rho / (pi^2 eta) in a slit; 0 without a wall.
 double slowest_viscous_time(const Scene& s);
+// |Poiseuille centre velocity| of SRD theory: rho g R^2 / (4 eta) (cylinder), rho g d^2 / (8 eta)
+// (slit); 0 without a wall.
+double expected_centre_velocity(const Scene& s);
 
 std::vector<SceneWarning> scene_warnings(const Scene& s);
 }  // namespace mpcflow
