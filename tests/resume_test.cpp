@@ -8,44 +8,22 @@
 #include <sstream>
 #include "src/io/run_output.hpp"
 #include "src/pipeline/run_checkpoint.hpp"
+#include "tiny_scenes.hpp"
 
 using namespace mpcflow;
 namespace fs = std::filesystem;
 
 namespace {
-const char* solvent_scene = R"(
-[run]
-seed = 5
-warmup = 12
-steps = 30
-sample_every = 4
-blocks = 3
-reorder_every = 5
-[box]
-lx = 8
-ly = 8
-lz = 4
-[solvent]
-density = 5
-gravity = 0.01
-[wall]
-type = "cylinder"
-radius = 3
-)";
-const char* membrane_scene = R"(
-[run]
-seed = 9
-warmup = 6
-steps = 16
-sample_every = 2
-blocks = 2
-[membrane]
-vertices = 42
-area = 60
-volume = 30
-volume_ramp_steps = 10
-snapshot_every = 5
-)";
+// warm-up 12 + 30 sampled steps in 3 blocks of 10, a sample every 4, reordering every 5
+const std::vector<std::string> solvent_run = {"run.seed=5", "run.warmup=12", "run.steps=30", "run.sample_every=4",
+                                              "run.blocks=3", "run.reorder_every=5"};
+// warm-up 6 + 16 steps, the volume ramp over 10 steps, flips every step, snapshots every 5
+const std::vector<std::string> membrane_run = {"run.seed=9", "run.warmup=6", "run.steps=16", "run.sample_every=2",
+                                               "run.blocks=2", "membrane.snapshot_every=5"};
+Scene scene(const char* text, std::vector<std::string> sets, const std::vector<std::string>& more = {}) {
+  sets.insert(sets.end(), more.begin(), more.end());
+  return load_scene("", sets, text);
+}
 
 using Maker = std::unique_ptr<Pipeline> (*)(const Scene&);
 
@@ -131,15 +109,14 @@ void check_resume(const Scene& s, const std::vector<int64_t>& stops) {
 }
 }  // namespace
 
-// warm-up 12 + 30 sampled steps in 3 blocks of 10, a sample every 4: stops in the warm-up, at its
-// end, inside block 1 between samples, on a sample step and in the last block.
-TEST(Resume, SolventIsBitIdentical) { check_resume(load_scene("", {}, solvent_scene), {1, 5, 12, 23, 24, 37}); }
-TEST(Resume, SolventFloatIsBitIdentical) { check_resume(load_scene("", {"run.precision=\"float\""}, solvent_scene), {7, 29}); }
-
-// warm-up 6 + 16 steps, ramp over 10 steps, flips every step, snapshots every 5: stops mid-ramp
-// in the warm-up, after a snapshot, inside a block.
-TEST(Resume, MembraneIsBitIdentical) { check_resume(load_scene("", {}, membrane_scene), {3, 5, 9, 15}); }
-// RBC: the network is frozen at step 8; stops before and after.
+// stops in the warm-up, at its end, inside block 1 between samples, on a sample step, in the last block
+TEST(Resume, SolventIsBitIdentical) { check_resume(scene(test::tiny_capillary, solvent_run), {1, 5, 12, 23, 24, 37}); }
+TEST(Resume, SolventFloatIsBitIdentical) {
+  check_resume(scene(test::tiny_capillary, solvent_run, {"run.precision=\"float\""}), {7, 29});
+}
+// stops mid-ramp in the warm-up, after a snapshot, inside a block
+TEST(Resume, MembraneIsBitIdentical) { check_resume(scene(test::tiny_vesicle, membrane_run), {3, 5, 9, 15}); }
+// RBC: the network is frozen at step 8; stops before and after
 TEST(Resume, RbcNetworkIsBitIdentical) {
-  check_resume(load_scene("", {"membrane.model=\"rbc\"", "membrane.network_step=8"}, membrane_scene), {4, 12});
+  check_resume(scene(test::tiny_vesicle, membrane_run, {"membrane.model=\"rbc\"", "membrane.network_step=8"}), {4, 12});
 }

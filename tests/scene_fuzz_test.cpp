@@ -11,6 +11,7 @@
 #include "src/io/run_output.hpp"
 #include "src/pipeline/run.hpp"
 #include "src/scene/memory_estimate.hpp"
+#include "tiny_scenes.hpp"
 
 using namespace mpcflow;
 
@@ -39,41 +40,15 @@ const std::vector<std::string> plausible = {"0.01", "0.05", "0.1", "0.2", "0.7",
                                             "90", "120", "500", "\"mirror\"", "\"fill\"", "\"mbs\"", "\"fluid\"",
                                             "\"oblate\"", "\"double\""};
 
-const std::string tiny_capillary = R"(
-[run]
-warmup = 1
-steps = 4
-sample_every = 1
-blocks = 2
-[box]
-lx = 10
-ly = 10
-lz = 4
-[solvent]
-density = 5
-gravity = 0.01
-[wall]
-type = "cylinder"
-radius = 3
-)";
-const std::string tiny_vesicle = R"(
-[run]
-warmup = 1
-steps = 4
-sample_every = 1
-blocks = 2
-[membrane]
-vertices = 42
-area = 60
-volume = 30
-volume_ramp_steps = 3
-)";
+// run keys of the tiny scenes, given before the mutations (which may override them)
+const std::vector<std::string> tiny_run = {"run.warmup=1", "run.steps=4", "run.sample_every=1", "run.blocks=2"};
 
 struct Base {
   std::string path, text;
   bool membrane;
 };
 std::vector<Base> bases() {
+  using test::tiny_capillary, test::tiny_vesicle;
   std::vector<Base> b = {{"", tiny_capillary, false}, {"", tiny_vesicle, true}, {"", tiny_capillary, false}, {"", tiny_vesicle, true}};
   for (const char* f : {"poiseuille_cylinder", "poiseuille_slit", "bulk_equilibrium", "vesicle_relax", "rbc_relax"})
     b.push_back({std::string(MPCFLOW_SOURCE_DIR) + "/configs/" + f + ".toml", "", f[0] == 'v' || f[0] == 'r'});
@@ -122,7 +97,7 @@ TEST(SceneFuzz, SchemaKeysAreKnown) {
   for (const auto& k : keys) {
     const bool mem = k.rfind("membrane.", 0) == 0;
     if (k.rfind("solvent.", 0) == 0 || k.rfind("wall.", 0) == 0) continue;  // in the capillary already
-    const std::string text = mem ? tiny_vesicle : tiny_capillary;
+    const std::string text = mem ? test::tiny_vesicle : test::tiny_capillary;
     try {
       load_scene("", {}, text);
     } catch (const SceneError& e) {
@@ -145,7 +120,7 @@ TEST(SceneFuzz, MutatedScenesValidateOrAreRejected) {
   int rejected = 0, ran = 0, n = count ? std::atoi(count) : 600;
   for (int i = 0; i < n; ++i) {
     const Base& base = b[i % b.size()];
-    std::vector<std::string> sets;
+    std::vector<std::string> sets = base.path.empty() ? tiny_run : std::vector<std::string>{};
     const int mutations = 1 + int(rng() % 3);
     for (int m = 0; m < mutations; ++m) {
       // mostly keys of the base's own sections; sometimes any key (conflicts) or an unknown one
