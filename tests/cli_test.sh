@@ -39,6 +39,8 @@ done
 check "overrides are recorded in the scene copy" grep -q "lz = 4" "$tmp/slit/scene.toml"
 check "slit run writes profile.csv" test -s "$tmp/slit/profile.csv"
 
+check "--help lists the exit statuses" grep -q "5  interrupted" "$tmp/help"
+
 "$exe" run "$src/configs/poiseuille_slit.toml" --out "$tmp/bad1" --set solvent.density=-1 2>"$tmp/err1"
 check "negative density exits 2" test $? -eq 2
 check "error names key and value" grep -q "solvent.density' = -1" "$tmp/err1"
@@ -73,4 +75,93 @@ check "vesicle run writes membrane_timeseries.csv" test -s "$tmp/ves/membrane_ti
 check "negative kappa exits 2" test $? -eq 2
 check "error names membrane.kappa" grep -q "membrane.kappa' = -3" "$tmp/err5"
 check "bad membrane scene writes no directory" test ! -e "$tmp/bad5"
+
+# Exit statuses of bad input: 2, a message naming the argument, value and what is allowed.
+"$exe" run "$tmp/missing.toml" --out "$tmp/bad6" 2>"$tmp/err6"
+check "missing scene file exits 2" test $? -eq 2
+check "error names the missing file" grep -q "missing.toml" "$tmp/err6"
+"$exe" run --bogus 2>"$tmp/err7"
+check "unknown option exits 2" test $? -eq 2
+"$exe" run --steps -5 --out "$tmp/bad8" 2>"$tmp/err8"
+check "--steps -5 exits 2" test $? -eq 2
+check "--steps -5 names run.steps and the range, briefly" bash -c "grep -q \"run.steps' = -5: allowed is an integer in \[1, \" '$tmp/err8' && test \$(wc -c <'$tmp/err8') -lt 200"
+"$exe" run --set wall.radius=0.5 --out "$tmp/bad9" 2>"$tmp/err9"
+check "wall.radius=0.5 exits 2 (was an uncaught exception, 134)" test $? -eq 2
+check "error names wall.radius" grep -q "wall.radius' = 0.5" "$tmp/err9"
+check "bad input writes no directory" test ! -e "$tmp/bad9"
+"$exe" run --set box.lx=1000 --set box.ly=1000 --set box.lz=2000 --set solvent.density=1 --set wall.type=none --out "$tmp/bad10" 2>"$tmp/err10"
+check "a scene larger than the memory exits 2 with the estimate" bash -c "test $? -eq 2 && grep -q 'needs about .* GiB' '$tmp/err10'"
+
+# Run directories: an existing non-empty --out is refused unless --overwrite; a file is refused;
+# an unwritable one fails before the first step.
+tiny=(--set run.warmup=2 --set run.sample_every=2 --set run.blocks=2 --set box.lx=10 --set box.ly=10
+      --set box.lz=4 --set wall.radius=3 --set solvent.density=5)
+"$exe" run "$src/configs/poiseuille_cylinder.toml" "${tiny[@]}" --steps 4 --out "$tmp/bulk" -q 2>"$tmp/err11"
+check "non-empty --out exits 2" test $? -eq 2
+check "non-empty --out message suggests --overwrite" grep -q -- "--overwrite" "$tmp/err11"
+check "the earlier run is untouched" grep -q "bulk_equilibrium" "$tmp/bulk/scene.toml"
+"$exe" run "$src/configs/poiseuille_cylinder.toml" "${tiny[@]}" --steps 4 --out "$tmp/bulk" --overwrite -q
+check "--overwrite replaces it" grep -q "poiseuille_cylinder" "$tmp/bulk/scene.toml"
+"$exe" run "${tiny[@]}" --steps 4 --out "$tmp/help" -q 2>/dev/null
+check "--out naming a file exits 2" test $? -eq 2
+SECONDS=0
+"$exe" run "$src/configs/poiseuille_cylinder.toml" --steps 40000 --out /proc/mpcflow-test/run -q 2>"$tmp/err12"
+check "uncreatable --out exits 4 before running" bash -c "test $? -eq 4 && test $SECONDS -lt 10"
+mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
+if [ -w "$tmp/ro" ]; then echo "skip - read-only directory (running as root)"; else
+  "$exe" run "$src/configs/poiseuille_cylinder.toml" --steps 40000 --out "$tmp/ro" -q 2>"$tmp/err12"
+  check "unwritable --out exits 4 before running" bash -c "test $? -eq 4 && test $SECONDS -lt 10"
+fi
+
+# Warnings: printed and in summary.json.
+"$exe" run "$src/configs/poiseuille_cylinder.toml" "${tiny[@]}" --set solvent.gravity=1 --steps 4 --out "$tmp/warn" 2>"$tmp/err13"
+check "warning printed" grep -q "warning (mach): Mach number" "$tmp/err13"
+check "warning in summary.json" grep -q '"id": "mach"' "$tmp/warn/summary.json"
+
+# Checkpoints: SIGINT ends the run with status 5, a checkpoint and the outputs so far; --resume
+# ends with the same files as the run never interrupted.
+# (8,000 particles; the signal is sent once the first periodic checkpoint exists)
+long=("$src/configs/poiseuille_cylinder.toml" --set box.lz=4 --set run.warmup=50 --set run.sample_every=5
+      --set run.checkpoint_every=20 -q)
+"$exe" run "${long[@]}" --steps 400 --out "$tmp/whole"
+check "uninterrupted run writes a checkpoint" test -s "$tmp/whole/checkpoint"
+"$exe" run "${long[@]}" --steps 400 --out "$tmp/int" & pid=$!
+for i in $(seq 600); do [ -e "$tmp/int/checkpoint" ] && break; sleep 0.1; done
+kill -INT $pid; wait $pid; st=$?
+check "SIGINT exits 5" test $st -eq 5
+check "interrupted run leaves a checkpoint" test -s "$tmp/int/checkpoint"
+check "interrupted run writes summary.json, marked incomplete" grep -q '"completed": false' "$tmp/int/summary.json"
+cp "$tmp/int/checkpoint" "$tmp/saved_checkpoint"
+"$exe" run --resume "$tmp/int" -q
+check "--resume exits 0" test $? -eq 0
+for f in timeseries.csv profile.csv checkpoint; do
+  check "resumed $f is byte-identical" cmp -s "$tmp/whole/$f" "$tmp/int/$f"
+done
+same_summary() {  # identical but for the timing keys
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+for j in (a, b):
+    for k in ("wall_time_s", "particle_steps_per_s", "stage_time_s"):
+        j.pop(k)
+sys.exit(a != b)
+PY
+}
+check "resumed summary.json is identical but for timing" same_summary "$tmp/whole/summary.json" "$tmp/int/summary.json"
+"$exe" run --resume "$tmp/int" --set solvent.gravity=1 2>"$tmp/err14"
+check "--resume with --set exits 2" test $? -eq 2
+head -c 1000 "$tmp/saved_checkpoint" >"$tmp/int/checkpoint"; rm -f "$tmp/int/checkpoint.prev"
+"$exe" run --resume "$tmp/int" 2>"$tmp/err15"
+check "truncated checkpoint exits 2 with a message" bash -c "test $? -eq 2 && grep -q truncated '$tmp/err15'"
+cp "$tmp/saved_checkpoint" "$tmp/int/checkpoint"
+printf '\x01' | dd of="$tmp/int/checkpoint" bs=1 seek=5000 conv=notrunc status=none
+"$exe" run --resume "$tmp/int" 2>"$tmp/err16"
+check "bit-flipped checkpoint exits 2 with a message" bash -c "test $? -eq 2 && grep -q checksum '$tmp/err16'"
+
+# --from: a new run from another's final state with a changed flow; size changes refused.
+"$exe" run "${long[@]}" --from "$tmp/whole" --set solvent.gravity=0.002 --set run.warmup=0 --steps 20 --out "$tmp/up"
+check "--from with a changed gravity exits 0" test $? -eq 0
+check "--from continues the step count" grep -q '^450,' "$tmp/up/timeseries.csv"
+"$exe" run "${long[@]}" --from "$tmp/whole" --set box.lz=40 --out "$tmp/up2" 2>"$tmp/err17"
+check "--from with a changed box exits 2 naming the key" bash -c "test $? -eq 2 && grep -q \"box.lz' = 40\" '$tmp/err17'"
 exit $fail
