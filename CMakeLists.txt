@@ -11,6 +11,7 @@ endif()
 option(MPCFLOW_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(MPCFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MPCFLOW_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(MPCFLOW_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (preset sanitize)" OFF)
 option(MPCFLOW_CUDA "Require a Kokkos with the CUDA backend (preset cuda, cmake/cuda.cmake)" OFF)
 
 find_package(Kokkos REQUIRED)
@@ -26,6 +27,13 @@ target_compile_options(mpcflow_options INTERFACE
   $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -ffp-contract=off>)
 if(MPCFLOW_NATIVE AND NOT Kokkos_ENABLE_CUDA)
   target_compile_options(mpcflow_options INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+endif()
+# Sanitizers: any memory error or undefined behaviour aborts the process (no recovery), so a
+# test that trips one fails. Kokkos itself is not instrumented.
+if(MPCFLOW_SANITIZE)
+  target_compile_options(mpcflow_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                                   -fno-omit-frame-pointer)
+  target_link_options(mpcflow_options INTERFACE -fsanitize=address,undefined)
 endif()
 include(cmake/cuda.cmake)
 

@@ -13,7 +13,7 @@ constexpr char end_magic[8] = {'M', 'P', 'C', 'F', 'E', 'N', 'D', '\0'};
 constexpr size_t header_size = 16, trailer_size = 16;
 
 uint64_t fnv1a(const char* p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (size_t i = 0; i < n; ++i) {
     h ^= uint8_t(p[i]);
     h *= 1099511628211ull;
