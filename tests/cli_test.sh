@@ -158,6 +158,14 @@ printf '\x01' | dd of="$tmp/int/checkpoint" bs=1 seek=5000 conv=notrunc status=n
 "$exe" run --resume "$tmp/int" 2>"$tmp/err16"
 check "bit-flipped checkpoint exits 2 with a message" bash -c "test $? -eq 2 && grep -q checksum '$tmp/err16'"
 
+# An instability keeps the last good checkpoint; resuming from it meets the same instability.
+"$exe" run "$src/configs/vesicle_relax.toml" --set membrane.volume=100 --set membrane.volume_ramp_steps=20 \
+  --set run.warmup=0 --set run.checkpoint_every=5 --steps 200 --out "$tmp/unstable" -q 2>"$tmp/err18"
+check "membrane crushed by its volume ramp exits 3" test $? -eq 3
+check "the message points at the last good checkpoint" grep -q "the last good state, step [0-9]*, is in .*checkpoint" "$tmp/err18"
+"$exe" run --resume "$tmp/unstable" -q 2>"$tmp/err19"
+check "resuming it meets the same instability" bash -c "test $? -eq 3 && diff <(grep unstable '$tmp/err18') <(grep unstable '$tmp/err19')"
+
 # --from: a new run from another's final state with a changed flow; size changes refused.
 "$exe" run "${long[@]}" --from "$tmp/whole" --set solvent.gravity=0.002 --set run.warmup=0 --steps 20 --out "$tmp/up"
 check "--from with a changed gravity exits 0" test $? -eq 0

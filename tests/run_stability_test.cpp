@@ -2,7 +2,9 @@
 // garbage: run_scene checks every sample.
 #include <gtest/gtest.h>
 #include <cmath>
+#include <filesystem>
 #include "src/pipeline/run.hpp"
+#include "src/pipeline/run_checkpoint.hpp"
 #include "src/scene/scene.hpp"
 
 using namespace mpcflow;
@@ -21,7 +23,10 @@ class FailingPipeline final : public Pipeline {
   int n_particles() const override { return 1; }
   const std::vector<StageTime>& stage_times() const override { return times_; }
   std::vector<double> positions_and_velocities() const override { return {}; }
-  void save_state(io::CheckpointWriter& w) const override { w.put_scalar("failing.step", step_); }
+  void save_state(io::CheckpointWriter& w) const override {
+    w.put_scalar("failing.step", step_);
+    w.put_scalar("failing.temperature", step_ >= bad_step_ ? bad_t_ : 1.0);
+  }
   void load_state(const io::CheckpointReader& r, bool) override { step_ = r.scalar<uint32_t>("failing.step"); }
 
  private:
@@ -57,3 +62,26 @@ TEST(RunStability, EnergyBlowUpIsReported) {
 }
 
 TEST(RunStability, HealthyRunPasses) { EXPECT_EQ(failure_of(FailingPipeline(1000, 5.0)), ""); }
+
+// A NaN that no sample has met yet (step 45, samples every 10) is caught when the checkpoint is
+// written: InstabilityError, and the last good checkpoint (step 10) stays.
+TEST(RunStability, NanStateIsNeverCheckpointed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(testing::TempDir()) / "mpcflow_nan_checkpoint";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Scene s = bulk();
+  FailingPipeline p(45, std::nan(""));
+  RunLoop loop(s, p);
+  loop.run([](int64_t done) { return done == 10; });
+  write_run_checkpoint(dir.string(), s, loop, p);
+  loop.run([](int64_t done) { return done == 46; });
+  try {
+    write_run_checkpoint(dir.string(), s, loop, p);
+    ADD_FAILURE() << "a NaN state was checkpointed";
+  } catch (const InstabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("failing.temperature"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(checkpoint_step(io::CheckpointReader::open((dir / "checkpoint").string())), 10);
+  fs::remove_all(dir);
+}

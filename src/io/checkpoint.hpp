@@ -6,6 +6,7 @@
 //   u64 FNV-1a-64 of every byte before it, "MPCFEND\0"
 // A file that is not a checkpoint, truncated, corrupted (checksum) or of another version is
 // rejected with a CheckpointError naming the file and what is wrong.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -38,6 +39,9 @@ template <class T> constexpr DType dtype_of() {
 class CheckpointWriter {
  public:
   template <class T> void put(const std::string& name, const T* data, size_t n) {
+    if constexpr (std::is_floating_point_v<T>)
+      for (size_t i = 0; i < n && non_finite_.empty(); ++i)
+        if (!std::isfinite(data[i])) non_finite_ = name;
     put_raw(name, dtype_of<T>(), n, data, n * sizeof(T));
   }
   template <class T> void put(const std::string& name, const std::vector<T>& v) { put(name, v.data(), v.size()); }
@@ -48,10 +52,12 @@ class CheckpointWriter {
   // Writes path atomically: to path.partial, flushed to disk, then an existing path becomes
   // path.prev and path.partial becomes path. Throws std::runtime_error on an I/O failure.
   void write(const std::string& path) const;
+  // The first floating-point array holding a NaN or inf ("" if none): a state not to save.
+  const std::string& non_finite_array() const { return non_finite_; }
 
  private:
   void put_raw(const std::string& name, DType type, uint64_t count, const void* data, size_t n_bytes);
-  std::string records_;
+  std::string records_, non_finite_;
   uint32_t n_records_ = 0;
 };
 

@@ -10,7 +10,12 @@ io::CheckpointWriter run_checkpoint(const Scene& scene, const RunLoop& loop, con
 }
 
 void write_run_checkpoint(const std::string& dir, const Scene& scene, const RunLoop& loop, const Pipeline& pipe) {
-  run_checkpoint(scene, loop, pipe).write(dir + "/checkpoint");
+  const auto w = run_checkpoint(scene, loop, pipe);
+  // a NaN the sampled observables have not met yet: keep the last good checkpoint instead
+  if (!w.non_finite_array().empty())
+    throw InstabilityError("step " + std::to_string(loop.origin() + loop.steps_done() - 1) + ": the array '" +
+                           w.non_finite_array() + "' holds NaN or inf values (found writing the checkpoint)");
+  w.write(dir + "/checkpoint");
 }
 
 io::CheckpointReader read_run_checkpoint(const std::string& dir, std::string* note) {

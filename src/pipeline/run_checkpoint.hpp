@@ -7,7 +7,8 @@
 
 namespace mpcflow {
 io::CheckpointWriter run_checkpoint(const Scene& scene, const RunLoop& loop, const Pipeline& pipe);
-// Writes DIR/checkpoint atomically, keeping the previous one as DIR/checkpoint.prev.
+// Writes DIR/checkpoint atomically, keeping the previous one as DIR/checkpoint.prev; a state
+// array with NaN or inf is an InstabilityError, and the previous checkpoints stay.
 void write_run_checkpoint(const std::string& dir, const Scene& scene, const RunLoop& loop, const Pipeline& pipe);
 // DIR/checkpoint, or DIR/checkpoint.prev when the first is missing or rejected (a crash between
 // the two renames, a damaged file); `note` then says why. Throws CheckpointError if neither reads.

@@ -78,6 +78,10 @@ void check_same_system(const Scene& from, const Scene& to) {
   if (from.membrane.enabled) {
     same("membrane.vertices", from.membrane.vertices, to.membrane.vertices);
     same("membrane.model", from.membrane.model, to.membrane.model);
+    // the target volume and area live in the state (ramped volume0, S0 of the mesh): a change
+    // would be ignored, so it is refused
+    same("membrane.area", from.membrane.area, to.membrane.area);
+    same("membrane.volume", from.membrane.volume, to.membrane.volume);
   }
 }
 
