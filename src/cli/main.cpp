@@ -154,7 +154,7 @@ int run_command(RunOptions o) {
 
   install_stop_handlers();
   const bool tty = !o.quiet && isatty(STDERR_FILENO);
-  int64_t last_checkpoint = -1;
+  int64_t last_checkpoint = st.resume ? checkpoint_step(*st.checkpoint) : -1;
   auto checkpoint = [&] {
     pipeline->check_state(loop->origin() + loop->steps_done() - 1);  // never save a state that failed
     write_run_checkpoint(o.out, scene, *loop, *pipeline);
