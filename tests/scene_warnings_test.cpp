@@ -2,6 +2,7 @@
 // its threshold and stays silent on the paper's capillary (configs/poiseuille_cylinder.toml).
 #include <gtest/gtest.h>
 #include <cmath>
+#include <optional>
 #include "src/scene/memory_estimate.hpp"
 #include "src/scene/scene_warnings.hpp"
 
@@ -11,10 +12,11 @@ namespace {
 Scene capillary(const std::vector<std::string>& sets = {}) {
   return load_scene(MPCFLOW_SOURCE_DIR "/configs/poiseuille_cylinder.toml", sets, "");
 }
-const SceneWarning* find(const std::vector<SceneWarning>& w, const std::string& id) {
+// A copy: the warnings are usually a temporary (the sanitizer build caught a dangling pointer here).
+std::optional<SceneWarning> find(const std::vector<SceneWarning>& w, const std::string& id) {
   for (const auto& x : w)
-    if (x.id == id) return &x;
-  return nullptr;
+    if (x.id == id) return x;
+  return std::nullopt;
 }
 const char* vesicle = MPCFLOW_SOURCE_DIR "/configs/vesicle_relax.toml";
 }  // namespace
@@ -29,41 +31,41 @@ TEST(SceneWarnings, PaperCapillaryHasNone) {
 TEST(SceneWarnings, SlowestViscousModeOfThePaperCapillary) {
   EXPECT_NEAR(slowest_viscous_time(capillary()) / 0.025, 220.2, 0.5);
   const auto w = scene_warnings(capillary({"run.warmup=1000"}));
-  const auto* x = find(w, "warmup");
-  ASSERT_NE(x, nullptr);
+  const auto x = find(w, "warmup");
+  ASSERT_TRUE(x.has_value());
   EXPECT_NEAR(x->values.at("decay_steps"), 220.2, 0.5);
   EXPECT_NE(x->message.find("run.warmup >= 1101"), std::string::npos) << x->message;
-  EXPECT_EQ(find(scene_warnings(capillary({"run.warmup=1101"})), "warmup"), nullptr);
+  EXPECT_FALSE(find(scene_warnings(capillary({"run.warmup=1101"})), "warmup").has_value());
 }
 
 // v_c = rho g R^2 / (4 eta) = 10 * 10 * 64 / (4 * 20.107) = 79.6; c = sqrt(5/3) = 1.291: Ma = 61.6.
 TEST(SceneWarnings, MachNumberOfTheCentreVelocity) {
-  const auto* x = find(scene_warnings(capillary({"solvent.gravity=10"})), "mach");
-  ASSERT_NE(x, nullptr);
+  const auto x = find(scene_warnings(capillary({"solvent.gravity=10"})), "mach");
+  ASSERT_TRUE(x.has_value());
   EXPECT_NEAR(x->values.at("centre_velocity"), 79.58, 0.01);
   EXPECT_NEAR(x->values.at("mach"), 61.64, 0.01);
   // Ma = 0.2 at g = 0.2 * 1.291 * 4 * 20.107 / 640 = 0.03245: just below and above
-  EXPECT_EQ(find(scene_warnings(capillary({"solvent.gravity=0.032"})), "mach"), nullptr);
-  EXPECT_NE(find(scene_warnings(capillary({"solvent.gravity=0.033"})), "mach"), nullptr);
+  EXPECT_FALSE(find(scene_warnings(capillary({"solvent.gravity=0.032"})), "mach").has_value());
+  EXPECT_TRUE(find(scene_warnings(capillary({"solvent.gravity=0.033"})), "mach").has_value());
 }
 
 // 1000 sampled steps in 10 blocks: 100-step blocks, where bench/RESULTS.md measured error bars at
 // half the real spread; 4000 steps (400-step blocks) agreed with it.
 TEST(SceneWarnings, ShortSampledRun) {
-  const auto* x = find(scene_warnings(capillary({"run.steps=1000"})), "block_errors");
-  ASSERT_NE(x, nullptr);
+  const auto x = find(scene_warnings(capillary({"run.steps=1000"})), "block_errors");
+  ASSERT_TRUE(x.has_value());
   EXPECT_EQ(x->values.at("block_steps"), 100);
-  EXPECT_EQ(find(scene_warnings(capillary({"run.steps=4000"})), "block_errors"), nullptr);
+  EXPECT_FALSE(find(scene_warnings(capillary({"run.steps=4000"})), "block_errors").has_value());
 }
 
 // omega = 2 sqrt(k_S S0 / m) = 2 sqrt(4000 * 0.4086 / 10) = 25.6 at the defaults: omega dt = 0.26.
 TEST(SceneWarnings, MembraneSubstepNearItsLimit) {
-  EXPECT_EQ(find(scene_warnings(load_scene(vesicle, {}, "")), "membrane_substep"), nullptr);
-  const auto* x = find(scene_warnings(load_scene(vesicle, {"membrane.dt=0.05"}, "")), "membrane_substep");
-  ASSERT_NE(x, nullptr);
+  EXPECT_FALSE(find(scene_warnings(load_scene(vesicle, {}, "")), "membrane_substep").has_value());
+  const auto x = find(scene_warnings(load_scene(vesicle, {"membrane.dt=0.05"}, "")), "membrane_substep");
+  ASSERT_TRUE(x.has_value());
   EXPECT_NEAR(x->values.at("omega_dt"), 25.57 * 0.05, 0.01);
   EXPECT_NE(x->message.find("membrane.substeps to >= 2"), std::string::npos) << x->message;
-  EXPECT_EQ(find(scene_warnings(load_scene(vesicle, {"membrane.dt=0.05", "membrane.substeps=2"}, "")), "membrane_substep"), nullptr);
+  EXPECT_FALSE(find(scene_warnings(load_scene(vesicle, {"membrane.dt=0.05", "membrane.substeps=2"}, "")), "membrane_substep").has_value());
 }
 
 TEST(MemoryEstimate, RejectsWhatTheMachineCannotHold) {

@@ -239,13 +239,15 @@ int main(int argc, char** argv) {
                                         "profile.csv, checkpoint (every run.checkpoint_every steps, at the end and on SIGINT/SIGTERM).\n"
                                         "Without SCENE, runs the default scene (configs/poiseuille_cylinder.toml).");
   run->add_option("scene", o.scene, "scene file (TOML)")->check(CLI::ExistingFile);
-  run->add_option("--out,-o", o.out, "run directory: must not exist or be empty (see --overwrite)")->capture_default_str();
+  run->add_option("--out,-o", o.out, "run directory: must not exist or be empty (see --overwrite)")->type_name("DIR")->capture_default_str();
   run->add_flag("--overwrite", o.overwrite, "write into a non-empty --out, replacing files of the same names");
   run->add_option("--set,-s", o.sets, "override a scene key, e.g. --set solvent.gravity=0.01 (repeatable)");
-  run->add_option("--steps", o.steps, "sampled steps (overrides run.steps)");
-  run->add_option("--resume", o.resume, "continue the run in DIR from DIR/checkpoint to the end of its scene (same result, bit for bit)");
+  run->add_option("--steps", o.steps, "sampled steps (overrides run.steps)")->type_name("N");
+  run->add_option("--resume", o.resume, "continue the run in DIR from DIR/checkpoint to the end of its scene (same result, bit for bit)")
+      ->type_name("DIR");
   run->add_option("--from", o.from, "start from the state in DIR/checkpoint of another run, with SCENE and --set (keys that change "
-                                    "the system's size or topology are rejected); writes to --out");
+                                    "the system's size or topology are rejected); writes to --out")
+      ->type_name("DIR");
   run->add_flag("--quiet,-q", o.quiet, "no progress or summary on stderr");
 
   std::string scene;
