@@ -35,11 +35,37 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
       : m_(model), forces_(model, s), integrator_(model), flips_(model, s), ramp_(model.volume_ramp_steps) {}
 
   MembraneForces<Real, Space>& forces() { return forces_; }
+  const MembraneForces<Real, Space>& forces() const { return forces_; }
   MembraneIntegrator<Real, Space>& integrator() { return integrator_; }
   BondFlipUpdater<Real, Space>& flip_updater() { return flips_; }
   const MembraneModel& model() const { return m_; }
   uint32_t substeps_done() const { return integrator_.substeps_done(); }
   int64_t steps_done() const { return step_; }
+  // What a checkpoint needs besides the state arrays: the RNG stream counters (substep, sweep,
+  // step), the flip totals, the volume ramp's start values and whether the network is on.
+  struct Counters {
+    uint32_t substep = 0, sweep = 0;
+    int64_t step = 0;
+    membrane::FlipCount flips;
+    std::vector<double> v_start, v_target;
+    bool spring_network = false;
+    double k_el = 0;
+  };
+  Counters counters() const {
+    return {integrator_.substeps_done(), flips_.sweeps_done(), step_, flips_.total(), ramp_.start(), ramp_.target(),
+            m_.spring_network, m_.k_el};
+  }
+  void restore(const Counters& c) {
+    integrator_.restore_substeps(c.substep);
+    flips_.restore(c.sweep, c.flips);
+    step_ = c.step;
+    ramp_.restore(c.v_start, c.v_target);
+    m_.spring_network = c.spring_network;
+    m_.k_el = c.k_el;
+    forces_.set_model(m_);
+    integrator_.set_model(m_);
+    flips_.set_model(m_);
+  }
   // Proposals and acceptances summed over all sweeps.
   const membrane::FlipCount& flips() const { return flips_.total(); }
   membrane::TetherParams<Real> tether() const { return m_.tether<Real>(); }

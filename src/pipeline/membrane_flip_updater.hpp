@@ -24,6 +24,7 @@ template <class Real, class Space = ExecSpace> class BondFlipUpdater {
   // Proposals, acceptances and rejections summed over all sweeps.
   const membrane::FlipCount& total() const { return total_; }
   uint32_t sweeps_done() const { return sweep_; }
+  void restore(uint32_t sweeps, const membrane::FlipCount& total) { sweep_ = sweeps; total_ = total; }
 
   template <class Veto = membrane::NoFlipVeto>
   membrane::FlipCount sweep(MembraneState<Real, Space>& s, Veto veto = Veto()) {
@@ -51,6 +52,9 @@ template <class Real, class Space = ExecSpace> class VolumeRamp {
  public:
   explicit VolumeRamp(int ramp_steps) : steps_(ramp_steps) {}
   bool active(int64_t step) const { return steps_ > 0 && step <= steps_; }
+  const std::vector<double>& start() const { return start_; }
+  const std::vector<double>& target() const { return target_; }
+  void restore(const std::vector<double>& start, const std::vector<double>& target) { start_ = start; target_ = target; }
   // V0 = V_start + (V_target - V_start) min(1, (step + 1) / ramp_steps); V_start and V_target are
   // the volumes and targets at step 0.
   void apply(MembraneState<Real, Space>& s, int64_t step) {

@@ -18,6 +18,16 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
     Kokkos::deep_copy(scratch_.unstable, membrane::kStable);
   }
   const MembraneModel& model() const { return m_; }
+  // The neighbour list's persistent arrays, by name, for a checkpoint: the list's order of
+  // pairs depends on when it was last built, so an exact restart needs it as it was.
+  template <class F> void list_arrays(F&& f) const {
+    f("membrane.list_x", scratch_.x_list);
+    f("membrane.list", scratch_.list);
+    f("membrane.list_n", scratch_.list_n);
+    f("membrane.list_order", scratch_.order);
+    f("membrane.list_key", scratch_.key);
+    f("membrane.list_valid", scratch_.list_valid);
+  }
   void set_model(const MembraneModel& model) { m_ = model; }
   unsigned all_terms() const {
     return membrane::kTetherBit | membrane::kBendingBit | membrane::kAreaVolumeBit |

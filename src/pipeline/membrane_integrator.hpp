@@ -19,6 +19,7 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
   explicit MembraneIntegrator(const MembraneModel& model) : m_(model) {}
   void set_model(const MembraneModel& model) { m_ = model; }
   uint32_t substeps_done() const { return substep_; }
+  void restore_substeps(uint32_t n) { substep_ = n; }
   bool pending() const { return pending_; }
   Real dt() const { return Real(m_.dt / m_.substeps); }
 
