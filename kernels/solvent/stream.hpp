@@ -66,6 +66,11 @@ template <class Real, class Wall, class Exec> struct StreamParticle {
   KOKKOS_FORCEINLINE_FUNCTION Vec3<Real> operator()(const int i) const {
     Vec3<Real> r = load3(x, i), u = load3(v, i);
     stream_one(r, u, wall, p.h, p.g);
+    return store(i, r, u);
+  }
+  // The end of a particle's step (also for streams that move it by other rules, e.g. the
+  // membrane bounce-back): escape count, periodic wrap, store; returns the wrapped position.
+  KOKKOS_FORCEINLINE_FUNCTION Vec3<Real> store(const int i, Vec3<Real> r, Vec3<Real> u) const {
     if (wall.escaped(r, band)) Kokkos::atomic_increment(&escaped());
     r.x = math::wrap(r.x, p.Lx);
     r.y = math::wrap(r.y, p.Ly);

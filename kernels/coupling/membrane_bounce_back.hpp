@@ -1,0 +1,265 @@
+#pragma once
+// Bounce-back of solvent particles on moving membrane triangles (PHYSICS.md §5; docs/physics.md,
+// "Membrane–solvent coupling"). It replaces the solvent's streaming for the particles whose path
+// may meet a triangle and runs inside the same pass (fused with the cell sort's count, so every
+// particle is read once and binned where it really ends; nothing is re-binned afterwards).
+//
+// Per particle: the box of its free flight over the step is looked up in the triangle bins
+// (triangle_bins.hpp). No occupied bin: the plain stream (bitwise the solvent's stream_one).
+// Otherwise the step is flown in segments: over the remaining time tau the particle moves on the
+// chord r + s d, d = u tau + g tau^2/2 e_z, s in [0, 1] (gravity bends the path by at most
+// g tau^2/8 ~ 2e-6 a at h = 0.025: the chord and the parabola end at the same point, so they cross
+// a plane equally often mod 2 and the chord cannot leak through a flat triangle); the triangles
+// move linearly from their position at the segment's start to x1. The earliest event wins:
+//  * the wall (exact crossing time, as the plain stream): fly there, u -> -u;
+//  * a triangle (earliest crossing, moving_triangle.hpp; ties by triangle id): the particle is put
+//    at the hit point, pushed a distance `push` off the plane on the side it came from (so the
+//    next segment starts strictly on its side whatever the round-off), and reflected with the
+//    no-slip rule u' = 2 u_w - u, u = its velocity at the hit, u_w = sum_k w_k (x1_k - x0_k)/h the
+//    triangle's velocity at the hit point (barycentric w). The impulse J = m (u - u') is recorded.
+// then the rest of the step is flown the same way. After `max_hits` reflections in one step the
+// particle stays at its last contact point for the rest of the step (counted: `capped`).
+//
+// Momentum: the hits are recorded (atomic slot, any order) and folded afterwards in the order of
+// (particle, hit number) by one work item: vertex k gets w_k J / M_v. Total linear momentum is
+// conserved to round-off (sum_k w_k = 1), Serial and OpenMP are bitwise equal. Angular momentum:
+// the impulse acts at P = sum w_k x_k(t_hit), so it would be conserved if applied at the hit time;
+// applied to the vertex velocities at the end of the step (positions x1) it changes L by
+// sum_k w_k (x1_k - x_k(t_hit)) x J, of order |J| |u_w| h per hit (the SRD collision does not
+// conserve angular momentum either).
+// Traffic per particle off the membrane: reads r, v (6 Real) and 2 ints of the bin offsets,
+// writes r, v; near it, ~10-30 triangles (18 Real, 3 int each) per segment.
+#include "kernels/coupling/moving_triangle.hpp"
+#include "kernels/coupling/triangle_bins.hpp"
+#include "kernels/solvent/stream.hpp"
+
+namespace mpcflow::coupling {
+template <class Real> struct BounceParams {
+  Real mass;      // solvent particle mass m
+  Real push;      // distance a reflected particle is put off the triangle's plane
+  Real bary_tol;  // inside-triangle tolerance on the barycentric weights (closes the edges)
+  int max_hits;   // reflections per particle and step before it is stopped
+  // push: well above the round-off of positions ~ L in the working precision.
+  static BounceParams defaults(Real m) {
+    return {m, sizeof(Real) == 4 ? Real(1e-4) : Real(1e-9), sizeof(Real) == 4 ? Real(1e-5) : Real(1e-10), 16};
+  }
+};
+
+// The moving membrane: triangles, vertex positions at the start (x0) and end (x1) of the step,
+// and the bins of the triangles' swept boxes.
+template <class Real, class Space> struct MovingSurface {
+  Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> tri;
+  Vec3View<Real, Space> x0, x1;
+  TriangleBins<Space> bins;
+  Grid<Real> grid;
+};
+
+// Recorded hits: key = particle * 64 + hit number (unique, the fold order), triangle, weights,
+// impulse. stats: 0 hits (all, may exceed the capacity), 1 particles hit twice or more in a step,
+// 2 particles stopped after max_hits.
+template <class Real, class Space> struct HitBuffer {
+  using mem = typename Space::memory_space;
+  View1<int64_t, Space> key;
+  View1<int, Space> tri, order;
+  Kokkos::View<Real* [3], Kokkos::LayoutLeft, mem> w, J;
+  Kokkos::View<int[3], mem> stats;
+  HitBuffer() = default;
+  explicit HitBuffer(int capacity)
+      : key("coupling::hit_key", capacity), tri("coupling::hit_tri", capacity), order("coupling::hit_order", capacity),
+        w("coupling::hit_w", capacity), J("coupling::hit_J", capacity), stats("coupling::hit_stats") {}
+  int capacity() const { return int(key.extent(0)); }
+};
+
+template <class Real, class Space, class Wall> struct MembraneBounce {
+  MovingSurface<Real, Space> m;
+  BounceParams<Real> p;
+  HitBuffer<Real, Space> hits;
+
+  // Whether the box of the path r -> r + d touches an occupied bin.
+  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> d) const {
+    bool any = false;
+    const Vec3<Real> e = r + d;
+    const Vec3<Real> lo{math::min(r.x, e.x), math::min(r.y, e.y), math::min(r.z, e.z)};
+    const Vec3<Real> hi{math::max(r.x, e.x), math::max(r.y, e.y), math::max(r.z, e.z)};
+    for_each_bin(m.grid, lo, hi, [&](int c) { any = any || m.bins.occupied(c); });
+    return any;
+  }
+
+  // One particle's step of length h under gravity g along z, with wall and membrane.
+  KOKKOS_INLINE_FUNCTION void stream(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
+    if (!near(r, Vec3<Real>{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h})) {
+      solvent::stream_one(r, u, wall, h, g);
+      return;
+    }
+    Real t0 = Real(0);
+    int n_hit = 0, n_wall = 0;
+    for (;;) {
+      const Real left = h - t0;
+      if (!(left > Real(0))) return;
+      const Vec3<Real> d{u.x * left, u.y * left, (u.z + Real(0.5) * g * left) * left};
+      Real t_wall = left + Real(1);
+      if (walls::has_wall<Wall>::value && !wall.inside(r + d)) t_wall = wall.crossing_time(r, u, left);
+      Real s_best = Real(2), w[3], f0 = Real(0);
+      Vec3<Real> n{0, 0, 0};
+      int t_best = -1;
+      const Vec3<Real> e = r + d;
+      const Vec3<Real> lo{math::min(r.x, e.x), math::min(r.y, e.y), math::min(r.z, e.z)};
+      const Vec3<Real> hi{math::max(r.x, e.x), math::max(r.y, e.y), math::max(r.z, e.z)};
+      const Real frac = t0 / h;
+      for_each_bin(m.grid, lo, hi, [&](int c) {
+        for (int k = m.bins.offset(c); k < m.bins.offset(c + 1); ++k) {
+          const int t = m.bins.member(k);
+          const SweptTriangle<Real> st = swept_triangle(m.tri, m.x0, m.x1, t, r, m.grid);
+          const Box3<Real> b = bounding_box(st);
+          if (b.lo.x > hi.x - r.x || b.hi.x < lo.x - r.x || b.lo.y > hi.y - r.y || b.hi.y < lo.y - r.y ||
+              b.lo.z > hi.z - r.z || b.hi.z < lo.z - r.z)
+            continue;
+          MovingTriangle<Real> mt;
+          mt.a = st.a0 + frac * (st.a1 - st.a0);
+          mt.b = st.b0 + frac * (st.b1 - st.b0);
+          mt.c = st.c0 + frac * (st.c1 - st.c0);
+          mt.da = st.a1 - mt.a;
+          mt.db = st.b1 - mt.b;
+          mt.dc = st.c1 - mt.c;
+          mt.d = d;
+          Real s, wt[3], ft;
+          Vec3<Real> nt;
+          if (earliest_crossing(mt, p.bary_tol, s, wt, nt, ft) && (s < s_best || (s == s_best && t < t_best))) {
+            s_best = s;
+            t_best = t;
+            for (int q = 0; q < 3; ++q) w[q] = wt[q];
+            n = nt;
+            f0 = ft;
+          }
+        }
+      });
+      const Real t_hit = s_best * left;
+      if (t_best < 0 || t_wall <= t_hit) {
+        if (t_wall >= left) {
+          solvent::fly(r, u, left, g);
+          return;
+        }
+        solvent::fly(r, u, t_wall, g);
+        u = -u;
+        t0 += t_wall;
+        if (++n_wall == 64) return;  // as the plain stream: waits on the wall
+        continue;
+      }
+      const SweptTriangle<Real> st = swept_triangle(m.tri, m.x0, m.x1, t_best, r, m.grid);
+      const Real inv_h = Real(1) / h;
+      const Vec3<Real> uw = inv_h * (w[0] * (st.a1 - st.a0) + w[1] * (st.b1 - st.b0) + w[2] * (st.c1 - st.c0));
+      const Vec3<Real> uh{u.x, u.y, u.z + g * t_hit};
+      const Vec3<Real> un = Real(2) * uw - uh;
+      const Real side = f0 > Real(0) ? p.push : -p.push;
+      r = r + s_best * d + (side / norm(n)) * n;
+      u = un;
+      t0 += t_hit;
+      record(i, n_hit, t_best, w, p.mass * (uh - un));
+      if (++n_hit == 2) Kokkos::atomic_increment(&hits.stats(1));
+      if (n_hit == p.max_hits) {
+        Kokkos::atomic_increment(&hits.stats(2));
+        return;
+      }
+    }
+  }
+
+  KOKKOS_INLINE_FUNCTION void record(int i, int k, int t, const Real w[3], Vec3<Real> J) const {
+    const int slot = Kokkos::atomic_fetch_add(&hits.stats(0), 1);
+    if (slot >= int(hits.key.extent(0))) return;  // overflow: counted, reported by the caller
+    hits.key(slot) = int64_t(i) * 64 + k;
+    hits.tri(slot) = t;
+    for (int q = 0; q < 3; ++q) {
+      hits.w(slot, q) = w[q];
+      hits.J(slot, q) = J[q];
+    }
+  }
+};
+
+// The solvent stream fused with the cell count (as solvent::StreamAndBin), with the bounce-back.
+template <class Real, class Wall, class Exec> struct StreamBounceAndBin {
+  solvent::StreamParticle<Real, Wall, Exec> move;
+  MembraneBounce<Real, Exec, Wall> bounce;
+  Vec3<Real> s;
+  Grid<Real> g;
+  KOKKOS_FORCEINLINE_FUNCTION int operator()(const int i) const {
+    Vec3<Real> r = load3(move.x, i), u = load3(move.v, i);
+    bounce.stream(i, r, u, move.wall, move.p.h, move.p.g);
+    return solvent::cell_of(move.store(i, r, u), s, g);
+  }
+};
+
+// Streams every particle with wall and membrane and records the hits (hits.stats zeroed first).
+template <class Real, class Wall, class Exec>
+void stream_bounce_back(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const Wall& wall,
+                        const solvent::StreamParams<Real>& sp, const Kokkos::View<int, typename Exec::memory_space>& escaped,
+                        const MembraneBounce<Real, Exec, Wall>& mb) {
+  Kokkos::deep_copy(exec, mb.hits.stats, 0);
+  const solvent::StreamParticle<Real, Wall, Exec> move{x, v, wall, sp, escaped};
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("coupling::stream_bounce_back"), Kokkos::RangePolicy<Exec>(exec, 0, int(x.extent(0))),
+      KOKKOS_LAMBDA(const int i) {
+        Vec3<Real> r = load3(x, i), u = load3(v, i);
+        mb.stream(i, r, u, wall, sp.h, sp.g);
+        move.store(i, r, u);
+      });
+}
+
+// The same fused with the count pass of the cell sort for the grid shifted by s.
+template <class Real, class Wall, class Exec>
+void stream_bounce_back_and_count(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v,
+                                  const Wall& wall, const solvent::StreamParams<Real>& sp,
+                                  const Kokkos::View<int, typename Exec::memory_space>& escaped,
+                                  const MembraneBounce<Real, Exec, Wall>& mb, Vec3<Real> s, const Grid<Real>& grid,
+                                  solvent::CellList<Exec>& cl) {
+  Kokkos::deep_copy(exec, mb.hits.stats, 0);
+  solvent::count_cells(exec, int(x.extent(0)), cl,
+                       StreamBounceAndBin<Real, Wall, Exec>{{x, v, wall, sp, escaped}, mb, s, grid});
+}
+
+// Folds the recorded impulses into the vertex velocities in (particle, hit) order: one work item
+// heap-sorts the hit slots by key and adds w_k J / M_v to each vertex (about 100 hits per step
+// for one RBC at h = 0.025). Returns the number of hits lost to a full buffer (the caller stops).
+template <class Real, class Exec, class TriView>
+int apply_bounce_impulses(const Exec& exec, const HitBuffer<Real, Exec>& hits, const TriView& tri,
+                          const Vec3View<Real, Exec>& vertex_v, Real vertex_mass) {
+  int total = 0;
+  Kokkos::deep_copy(total, Kokkos::subview(hits.stats, 0));
+  const int n = total < hits.capacity() ? total : hits.capacity();
+  const Real inv_m = Real(1) / vertex_mass;
+  const auto h = hits;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("coupling::bounce_impulses"), Kokkos::RangePolicy<Exec>(exec, 0, 1), KOKKOS_LAMBDA(const int) {
+        for (int k = 0; k < n; ++k) h.order(k) = k;
+        // heap sort of order[0, n) by key (keys are unique)
+        auto sift = [&](int root, int end) {
+          for (;;) {
+            int child = 2 * root + 1;
+            if (child >= end) return;
+            if (child + 1 < end && h.key(h.order(child + 1)) > h.key(h.order(child))) ++child;
+            if (h.key(h.order(root)) >= h.key(h.order(child))) return;
+            const int tmp = h.order(root);
+            h.order(root) = h.order(child);
+            h.order(child) = tmp;
+            root = child;
+          }
+        };
+        for (int k = n / 2 - 1; k >= 0; --k) sift(k, n);
+        for (int end = n - 1; end > 0; --end) {
+          const int tmp = h.order(0);
+          h.order(0) = h.order(end);
+          h.order(end) = tmp;
+          sift(0, end);
+        }
+        for (int k = 0; k < n; ++k) {
+          const int slot = h.order(k), t = h.tri(slot);
+          for (int q = 0; q < 3; ++q) {
+            const int vtx = tri(t, q);
+            const Real f = h.w(slot, q) * inv_m;
+            for (int d = 0; d < 3; ++d) vertex_v(vtx, d) += f * h.J(slot, d);
+          }
+        }
+      });
+  exec.fence();
+  return total - n;
+}
+}  // namespace mpcflow::coupling

@@ -1,0 +1,176 @@
+// Bounce-back on moving triangles (kernels/coupling/membrane_bounce_back.hpp) against the
+// all-pairs reference on random input, on Serial and OpenMP, float and double; momentum
+// conservation; Serial vs OpenMP bitwise.
+#include <gtest/gtest.h>
+#include "kernels/coupling/membrane_bounce_back.hpp"
+#include "tests/coupling_fixtures.hpp"
+
+using namespace mpcflow;
+using namespace mpcflow::testing;
+
+template <class C> class BounceBack : public ::testing::Test {};
+TYPED_TEST_SUITE(BounceBack, Backends);
+
+namespace {
+// The kernel's outcome for one step: particles, vertex velocities and the counters.
+template <class Real> struct Outcome {
+  reference::Particles<Real> p;
+  std::vector<std::array<double, 3>> vertex_v;
+  int hits = 0, multi = 0, capped = 0, lost = 0, escaped = 0;
+};
+
+template <class Real, class Exec, class Wall>
+Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall, const reference::BoxSpec<Real>& box,
+                         const reference::SurfaceSpec& surf, const std::vector<std::array<double, 3>>& vertex_v,
+                         Real h, Real g, Real vertex_mass, bool fused) {
+  const Grid<Real> grid = grid_of(box);
+  coupling::MovingSurface<Real, Exec> m;
+  m.tri = triangles_view<Exec>(surf.tri);
+  m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
+  m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
+  m.grid = grid;
+  coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, grid);
+  const coupling::MembraneBounce<Real, Exec, Wall> mb{m, coupling::BounceParams<Real>::defaults(Real(1)),
+                                                       coupling::HitBuffer<Real, Exec>(8 * int(surf.tri.size()))};
+  auto x = to_view<Real, Exec>(in.r, "x");
+  auto v = to_view<Real, Exec>(in.v, "v");
+  auto vv = to_view<Real, Exec>(as_real<Real>(vertex_v), "vertex_v");
+  const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+  if (fused) {
+    solvent::CellList<Exec> cl(int(in.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
+    coupling::stream_bounce_back_and_count(Exec(), x, v, wall, sp, escaped, mb, solvent::grid_shift<Real>(3u, 1u, box.a), grid, cl);
+  } else {
+    coupling::stream_bounce_back(Exec(), x, v, wall, sp, escaped, mb);
+  }
+  Outcome<Real> out;
+  out.lost = coupling::apply_bounce_impulses(Exec(), mb.hits, m.tri, vv, vertex_mass);
+  auto stats = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), mb.hits.stats);
+  out.hits = stats(0);
+  out.multi = stats(1);
+  out.capped = stats(2);
+  Kokkos::deep_copy(out.escaped, escaped);
+  out.p.r = from_view(x);
+  out.p.v = from_view(v);
+  out.vertex_v = as_double(from_view(vv));
+  return out;
+}
+
+// Tolerances: the kernel finds roots by bracketed Newton in Real, the reference by the closed
+// form in double; a hit point is accurate to a few ulps of the coordinates (~10): 1e-11 in
+// double, 2e-5 in float (also for velocities, of order 1-5). Ambiguity band of the reference: a
+// decision within it of a tie (edge of a triangle, two roots, wall vs membrane) may go either
+// way in the other arithmetic: 1e-7 in double, 1e-3 in float, ~100x the kernel's error.
+template <class Real> double tol() { return sizeof(Real) == 4 ? 2e-5 : 1e-11; }
+template <class Real> double ambiguity() { return sizeof(Real) == 4 ? 1e-3 : 1e-7; }
+
+template <class Real, class Exec, class Wall>
+void check_against_reference(const reference::BoxSpec<Real>& box, const reference::WallSpec<Real>& spec, const Wall& wall,
+                             const reference::SurfaceSpec& surf, double sigma, Real h, Real g, int min_hits, int min_multi) {
+  const double Mv = 10;
+  auto p = random_particles<Real>(20000, box, spec, 31u, sigma, 0.2);
+  std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0.1, -0.2, 0.05});
+  const reference::BounceSpec bs{h, g, 1.0, Mv, coupling::BounceParams<Real>::defaults(Real(1)).push,
+                                 coupling::BounceParams<Real>::defaults(Real(1)).bary_tol, 16, ambiguity<Real>()};
+  // 1. drop the particles whose outcome sits on a tie in the reference's arithmetic
+  {
+    auto probe = p;
+    auto vv = vv0;
+    const auto c = reference::bounce_back_reference(probe, spec, box, surf, vv, bs);
+    reference::Particles<Real> kept;
+    int dropped = 0;
+    for (size_t i = 0; i < p.r.size(); ++i) {
+      if (c.ambiguous[i]) { ++dropped; continue; }
+      kept.r.push_back(p.r[i]);
+      kept.v.push_back(p.v[i]);
+    }
+    EXPECT_LT(dropped, int(p.r.size()) / 200) << "more than 0.5% of the particles near a tie";
+    p = kept;
+  }
+  // 2. the rest must agree particle by particle, in the counters and in the vertex velocities
+  auto ref = p;
+  auto vv_ref = vv0;
+  const auto c = reference::bounce_back_reference(ref, spec, box, surf, vv_ref, bs);
+  EXPECT_GE(c.hits, min_hits);
+  EXPECT_GE(c.multi, min_multi);
+  for (const bool fused : {false, true}) {
+    const auto k = run_kernel<Real, Exec>(p, wall, box, surf, vv0, h, g, Real(Mv), fused);
+    EXPECT_EQ(k.hits, c.hits);
+    EXPECT_EQ(k.multi, c.multi);
+    EXPECT_EQ(k.capped, c.capped);
+    EXPECT_EQ(k.lost, 0);
+    EXPECT_EQ(k.escaped, 0);
+    for (size_t i = 0; i < p.r.size(); ++i)
+      for (int d = 0; d < 3; ++d) {
+        // a position may wrap on one side of L and not on the other
+        const double L = box.a * (d == 0 ? box.nx : d == 1 ? box.ny : box.nz);
+        const double dx = std::remainder(double(k.p.r[i][d]) - double(ref.r[i][d]), L);
+        ASSERT_LT(std::fabs(dx), tol<Real>() * 10) << "particle " << i << " dim " << d << " fused " << fused;
+        ASSERT_NEAR(k.p.v[i][d], ref.v[i][d], tol<Real>() * 10) << "particle " << i << " dim " << d;
+      }
+    for (size_t j = 0; j < vv_ref.size(); ++j)
+      for (int d = 0; d < 3; ++d) ASSERT_NEAR(k.vertex_v[j][d], vv_ref[j][d], tol<Real>() * 10) << "vertex " << j;
+  }
+}
+}  // namespace
+
+// Periodic box, two spheres 0.1 apart across z = 0 (the second also across x = 10), fast particles
+// (sigma = 2, h = 0.2): about 900 hits, some particles hit twice (between the spheres).
+TYPED_TEST(BounceBack, PeriodicMatchesReference) {
+  using Real = typename TypeParam::Real;
+  const auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
+  check_against_reference<Real, typename TypeParam::Exec>(slit_box<Real>(), reference::WallSpec<Real>{},
+                                                          walls::NoWall<Real>{}, surf, 2.0, Real(0.2), Real(0.3), 600, 5);
+}
+
+// Cylinder (R = 5) around two spheres close to the wall: wall and membrane events in one step.
+TYPED_TEST(BounceBack, CylinderMatchesReference) {
+  using Real = typename TypeParam::Real;
+  const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
+  check_against_reference<Real, typename TypeParam::Exec>(cylinder_box<Real>(), cylinder_spec<Real>(),
+                                                          cylinder_wall<Real>(), surf, 3.0, Real(0.1), Real(0.3), 500, 3);
+}
+
+// Linear momentum of particles plus vertices (M_v = 10): unchanged by the bounce-back up to the
+// gravity impulse N m g h along z, to round-off: |dP| < 1e3 ulps of the largest term (the sum
+// runs over 2e4 particles of momentum ~2).
+TYPED_TEST(BounceBack, ConservesMomentum) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = slit_box<Real>();
+  const auto surf = moving_spheres(200, 2.4, {3.5, 8.55, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
+  const auto p = random_particles<Real>(20000, box, reference::WallSpec<Real>{}, 17u, 2.0);
+  const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
+  const Real h = Real(0.1), g = Real(0.3);
+  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, h, g, Real(10), true);
+  ASSERT_GT(k.hits, 300);
+  for (int d = 0; d < 3; ++d) {
+    double before = 0, after = 0, scale = 0;
+    for (size_t i = 0; i < p.r.size(); ++i) {
+      before += double(p.v[i][d]);
+      after += double(k.p.v[i][d]);
+      scale = std::max(scale, std::fabs(double(k.p.v[i][d])));
+    }
+    for (const auto& w : k.vertex_v) after += 10 * w[d];
+    if (d == 2) before += double(p.r.size()) * double(g) * double(h);
+    const double ulp = sizeof(Real) == 4 ? 1.2e-7 : 2.2e-16;
+    EXPECT_NEAR(after, before, 1e3 * ulp * scale * std::sqrt(double(p.r.size()))) << "component " << d;
+  }
+}
+
+// Same input on Serial and the default backend: bitwise the same particles and vertices.
+TYPED_TEST(BounceBack, SerialEqualsDefaultBitwise) {
+  using Real = typename TypeParam::Real;
+  const auto box = cylinder_box<Real>();
+  const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
+  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 3u, 3.0);
+  const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
+  const auto a = run_kernel<Real, Kokkos::Serial>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3), Real(10), true);
+  const auto b = run_kernel<Real, typename TypeParam::Exec>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3),
+                                                            Real(10), true);
+  ASSERT_GT(a.hits, 500);
+  EXPECT_EQ(a.hits, b.hits);
+  EXPECT_EQ(a.p.r, b.p.r);
+  EXPECT_EQ(a.p.v, b.p.v);
+  EXPECT_EQ(a.vertex_v, b.vertex_v);
+}

@@ -1,0 +1,53 @@
+#pragma once
+// Shared set-up of the coupling tests: membranes (sphere meshes) placed across z = 0 and moved
+// over one step, copied to Views and to the reference's vectors.
+#include <random>
+#include "kernels/coupling/triangle_bins.hpp"
+#include "src/reference/coupling_reference.hpp"
+#include "src/state/membrane_mesh.hpp"
+#include "tests/solvent_fixtures.hpp"
+
+namespace mpcflow::testing {
+// Two n-vertex spheres of radius rad, centred at (cx0, cy, z0) and (cx1, cy, z0) (z0 < rad: both
+// cross z = 0, vertices below it unwrapped), and end-of-step positions: a common drift plus an
+// independent displacement of each vertex, uniform in [-jitter, jitter].
+inline reference::SurfaceSpec moving_spheres(int n, double rad, std::array<double, 4> centres, double jitter,
+                                             std::array<double, 3> drift, unsigned seed) {
+  MembraneMesh mesh;
+  const MembraneMesh one = make_sphere_mesh(n, rad);
+  append_membrane(mesh, one, {centres[0], centres[2], centres[3]});
+  append_membrane(mesh, one, {centres[1], centres[2], centres[3]});
+  reference::SurfaceSpec s;
+  s.tri = mesh.triangles;
+  s.x0 = mesh.x;
+  s.x1 = mesh.x;
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  for (auto& x : s.x1)
+    for (int d = 0; d < 3; ++d) x[d] += drift[d] + u(gen);
+  return s;
+}
+
+template <class Space> Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> triangles_view(
+    const std::vector<std::array<int, 3>>& t) {
+  Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> v("tri", t.size());
+  auto h = Kokkos::create_mirror_view(v);
+  for (size_t k = 0; k < t.size(); ++k)
+    for (int d = 0; d < 3; ++d) h(k, d) = t[k][d];
+  Kokkos::deep_copy(v, h);
+  return v;
+}
+
+template <class Real> std::vector<std::array<Real, 3>> as_real(const std::vector<std::array<double, 3>>& a) {
+  std::vector<std::array<Real, 3>> out(a.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int d = 0; d < 3; ++d) out[i][d] = Real(a[i][d]);
+  return out;
+}
+template <class Real> std::vector<std::array<double, 3>> as_double(const std::vector<std::array<Real, 3>>& a) {
+  std::vector<std::array<double, 3>> out(a.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int d = 0; d < 3; ++d) out[i][d] = double(a[i][d]);
+  return out;
+}
+}  // namespace mpcflow::testing
