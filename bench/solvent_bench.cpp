@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
+#include "bench/timed_loop.hpp"
 #include "kernels/observables/cell_temperature.hpp"
 #include "kernels/observables/flow_profile.hpp"
 #include "kernels/solvent/cell_list.hpp"
@@ -52,17 +53,7 @@ template <class Real> struct Capillary {
   }
 };
 
-template <class F> void timed_loop(benchmark::State& state, int64_t items_per_iter, F&& f) {
-  for (auto _ : state) {
-    Kokkos::fence();
-    Kokkos::Timer t;
-    f();
-    Kokkos::fence();
-    state.SetIterationTime(t.seconds());
-  }
-  state.SetItemsProcessed(state.iterations() * items_per_iter);
-  state.counters["threads"] = Exec().concurrency();
-}
+using bench::timed_loop;
 
 template <class Real> void BM_Stream(benchmark::State& state, int lz) {
   Capillary<Real> c(lz);

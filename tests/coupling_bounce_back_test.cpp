@@ -29,7 +29,7 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
   m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
   m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
   m.grid = grid;
-  coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, grid);
+  coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, grid, coupling::box_of(grid));
   const coupling::MembraneBounce<Real, Exec, Wall> mb{m, coupling::BounceParams<Real>::defaults(Real(1)),
                                                        coupling::HitBuffer<Real, Exec>(8 * int(surf.tri.size()))};
   auto x = to_view<Real, Exec>(in.r, "x");

@@ -21,6 +21,8 @@ inline reference::SurfaceSpec moving_spheres(int n, double rad, std::array<doubl
   s.tri = mesh.triangles;
   s.x0 = mesh.x;
   s.x1 = mesh.x;
+  for (int m = 0; m < 2; ++m)
+    for (int t = mesh.triangle_offset[m]; t < mesh.triangle_offset[m + 1]; ++t) s.membrane.push_back(m);
   std::mt19937_64 gen(seed);
   std::uniform_real_distribution<double> u(-jitter, jitter);
   for (auto& x : s.x1)

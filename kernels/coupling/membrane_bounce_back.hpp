@@ -50,7 +50,7 @@ template <class Real> struct BounceParams {
 template <class Real, class Space> struct MovingSurface {
   Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> tri;
   Vec3View<Real, Space> x0, x1;
-  TriangleBins<Space> bins;
+  TriangleBins<Real, Space> bins;
   Grid<Real> grid;
 };
 
@@ -78,10 +78,9 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   // Whether the box of the path r -> r + d touches an occupied bin.
   KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> d) const {
     bool any = false;
-    const Vec3<Real> e = r + d;
-    const Vec3<Real> lo{math::min(r.x, e.x), math::min(r.y, e.y), math::min(r.z, e.z)};
-    const Vec3<Real> hi{math::max(r.x, e.x), math::max(r.y, e.y), math::max(r.z, e.z)};
-    for_each_bin(m.grid, lo, hi, [&](int c) { any = any || m.bins.occupied(c); });
+    const Vec3<Real> half{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
+    const Vec3<Real> mid = r + Real(0.5) * d;
+    for_each_bin(m.grid, mid - half, mid + half, [&](int c) { any = any || m.bins.occupied(c); });
     return any;
   }
 
@@ -102,18 +101,16 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
       Real s_best = Real(2), w[3], f0 = Real(0);
       Vec3<Real> n{0, 0, 0};
       int t_best = -1;
-      const Vec3<Real> e = r + d;
-      const Vec3<Real> lo{math::min(r.x, e.x), math::min(r.y, e.y), math::min(r.z, e.z)};
-      const Vec3<Real> hi{math::max(r.x, e.x), math::max(r.y, e.y), math::max(r.z, e.z)};
+      const Vec3<Real> half{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
+      const Vec3<Real> mid = r + Real(0.5) * d;
       const Real frac = t0 / h;
-      for_each_bin(m.grid, lo, hi, [&](int c) {
+      const Vec3<Real> margin = half + Vec3<Real>{p.push, p.push, p.push};  // round-off of the boxes
+      for_each_bin(m.grid, mid - half, mid + half, [&](int c) {
         for (int k = m.bins.offset(c); k < m.bins.offset(c + 1); ++k) {
           const int t = m.bins.member(k);
-          const SweptTriangle<Real> st = swept_triangle(m.tri, m.x0, m.x1, t, r, m.grid);
-          const Box3<Real> b = bounding_box(st);
-          if (b.lo.x > hi.x - r.x || b.hi.x < lo.x - r.x || b.lo.y > hi.y - r.y || b.hi.y < lo.y - r.y ||
-              b.lo.z > hi.z - r.z || b.hi.z < lo.z - r.z)
-            continue;
+          Vec3<Real> dc;
+          if (!m.bins.overlaps(t, mid, margin, dc)) continue;
+          const SweptTriangle<Real> st = m.bins.relative(t, dc + Real(0.5) * d);
           MovingTriangle<Real> mt;
           mt.a = st.a0 + frac * (st.a1 - st.a0);
           mt.b = st.b0 + frac * (st.b1 - st.b0);
@@ -145,7 +142,7 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
         if (++n_wall == 64) return;  // as the plain stream: waits on the wall
         continue;
       }
-      const SweptTriangle<Real> st = swept_triangle(m.tri, m.x0, m.x1, t_best, r, m.grid);
+      const SweptTriangle<Real> st = m.bins.relative(t_best, Vec3<Real>{0, 0, 0});  // differences only
       const Real inv_h = Real(1) / h;
       const Vec3<Real> uw = inv_h * (w[0] * (st.a1 - st.a0) + w[1] * (st.b1 - st.b0) + w[2] * (st.c1 - st.c0));
       const Vec3<Real> uh{u.x, u.y, u.z + g * t_hit};

@@ -27,6 +27,13 @@
 // writes v; in cut cells with mirror virtual particles also x (3 Real).
 // Random numbers per cell: keyed by (seed, step, purpose, cell index); the axis and then the
 // thermostat's Gamma variate come from one stream (one Philox block usually serves both).
+//
+// Other members (membrane vertices, kernels/coupling/vertex_collision.hpp) join through the
+// Extra policy: their momentum and mass enter u and v_cm, they are rotated and scaled like the
+// solvent, and the thermostat counts them (shape 3(n_all - 1)/2: the relative kinetic energy of
+// n_all Maxwell-distributed particles is Gamma-distributed with 3(n_all - 1)/2 whatever their
+// masses). Virtual particles fill the solvent's deficit n < M only. The default NoExtraMembers
+// compiles to the solvent-only kernel, operation for operation.
 #include "kernels/common/rng.hpp"
 #include "kernels/common/types.hpp"
 #include "kernels/solvent/cell_list.hpp"
@@ -83,10 +90,20 @@ template <class Real> KOKKOS_INLINE_FUNCTION double gamma_variate(double k, Item
   }
 }
 
-template <class Real, class Wall, bool Thermostat, class Exec>
+// No members besides the solvent.
+struct NoExtraMembers {
+  static constexpr bool active = false;
+  KOKKOS_INLINE_FUNCTION int begin(int) const { return 0; }
+  KOKKOS_INLINE_FUNCTION int end(int) const { return 0; }
+  template <class Real> KOKKOS_INLINE_FUNCTION Vec3<Real> velocity(int) const { return {0, 0, 0}; }
+  template <class Real> KOKKOS_INLINE_FUNCTION void set_velocity(int, Vec3<Real>) const {}
+  template <class Real> KOKKOS_INLINE_FUNCTION Real mass() const { return Real(0); }
+};
+
+template <class Real, class Wall, bool Thermostat, class Exec, class Extra = NoExtraMembers>
 void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const CellList<Exec>& cl,
                    Vec3<Real> shift, const Grid<Real>& grid, const Wall& wall,
-                   const CollisionParams<Real>& params) {
+                   const CollisionParams<Real>& params, const Extra& extra = Extra{}) {
   auto offset = cl.offset;
   auto members = cl.members;
   const CollisionParams<Real> p = params;
@@ -95,7 +112,8 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
       MPCFLOW_LABEL("solvent::srd_collision"), Kokkos::RangePolicy<Exec>(exec, 0, cl.n_cells()),
       KOKKOS_LAMBDA(const int c) {
         const int b = offset(c), e = offset(c + 1), n = e - b;
-        if (n == 0) return;
+        const int xb = extra.begin(c), xe = extra.end(c), n_all = n + (xe - xb);
+        if (n_all == 0) return;
         Vec3<Real> sum{0, 0, 0};
         Real sum2 = Real(0);
         for (int j = b; j < e; ++j) {
@@ -103,7 +121,19 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
           sum += w;
           sum2 += norm2(w);
         }
-        const Vec3<Real> u = (Real(1) / Real(n)) * sum;
+        // momentum, mass and sum of m |v|^2 of all real members (solvent mass 1)
+        Vec3<Real> p_all = sum;
+        Real mass = Real(n);
+        if constexpr (Extra::active) {
+          const Real M = extra.template mass<Real>();
+          for (int j = xb; j < xe; ++j) {
+            const Vec3<Real> w = extra.template velocity<Real>(j);
+            p_all += M * w;
+            sum2 += M * norm2(w);
+            mass += M;
+          }
+        }
+        const Vec3<Real> u = (Real(1) / mass) * p_all;
         Vec3<Real> vcm = u;
         if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(cell_corner(c, shift, g), g.a)) {
           const int nv = p.n_fill - n;
@@ -134,18 +164,18 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
           ItemRng<Real> vr(p.seed, RngPurpose::virtual_particles, p.step, uint32_t(c));
           const Real sd = math::sqrt(Real(nv - nm) * p.kT);
           pv += Vec3<Real>{sd * vr.normal(), sd * vr.normal(), sd * vr.normal()};
-          vcm = (Real(1) / Real(p.n_fill)) * (sum + pv);
+          vcm = (Real(1) / (Extra::active ? mass + Real(nv) : Real(p.n_fill))) * (p_all + pv);
         }
-        if (n == 1 && !(walls::has_wall<Wall>::value)) return;
+        if (n_all == 1 && !(walls::has_wall<Wall>::value)) return;
         ItemRng<Real> rng(p.seed, RngPurpose::collision, p.step, uint32_t(c));
         const Vec3<Real> axis = rng.unit_vector();
         const Mat3<Real> rot = rotation(axis, p.cos_a, p.sin_a, Real(1));
         const Vec3<Real> u_new = vcm + rot * (u - vcm);
         Real scale = Real(1);
-        if (Thermostat && n >= 2) {
-          // relative kinetic energy about u, one pass: (sum |v|^2 - n |u|^2) / 2
-          const double e_rel = 0.5 * (double(sum2) - double(n) * double(norm2(u)));
-          const double target = p.kT * gamma_variate(1.5 * (n - 1), rng);
+        if (Thermostat && n_all >= 2) {
+          // relative kinetic energy about u, one pass: (sum m |v|^2 - M |u|^2) / 2
+          const double e_rel = 0.5 * (double(sum2) - double(mass) * double(norm2(u)));
+          const double target = p.kT * gamma_variate(1.5 * (n_all - 1), rng);
           if (e_rel > 0.0) scale = Real(math::sqrt(target / e_rel));
         }
         const Mat3<Real> m = rotation(axis, p.cos_a, p.sin_a, scale);
@@ -153,6 +183,8 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
           const int i = members(j);
           store3(v, i, u_new + m * (load3(v, i) - u));
         }
+        if constexpr (Extra::active)
+          for (int j = xb; j < xe; ++j) extra.set_velocity(j, u_new + m * (extra.template velocity<Real>(j) - u));
       });
 }
 }  // namespace mpcflow::solvent

@@ -36,6 +36,11 @@ template <class Real> struct CylinderWall {
     const Real dx = r.x - cx, dy = r.y - cy;
     return R - math::sqrt(dx * dx + dy * dy);
   }
+  // Unit normal into the fluid at the wall point nearest r (towards the axis; r off the axis).
+  KOKKOS_INLINE_FUNCTION Vec3<Real> inward_normal(Vec3<Real> r) const {
+    const Real dx = r.x - cx, dy = r.y - cy, rho = math::sqrt(dx * dx + dy * dy);
+    return {-dx / rho, -dy / rho, Real(0)};
+  }
   // A collision cell [lo, lo + a)^3 is cut by the wall if the circle crosses its xy rectangle:
   // nearest point of the rectangle inside and farthest corner outside.
   KOKKOS_INLINE_FUNCTION bool cuts_cell(Vec3<Real> lo, Real a) const {

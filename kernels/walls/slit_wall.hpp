@@ -18,6 +18,10 @@ template <class Real> struct SlitWall {
     return dt + Real(1);
   }
   KOKKOS_INLINE_FUNCTION Real depth(Vec3<Real> r) const { return math::min(r.y - y_lo, y_hi - r.y); }
+  // Unit normal into the fluid at the nearer plate.
+  KOKKOS_INLINE_FUNCTION Vec3<Real> inward_normal(Vec3<Real> r) const {
+    return {Real(0), r.y - y_lo < y_hi - r.y ? Real(1) : Real(-1), Real(0)};
+  }
   KOKKOS_INLINE_FUNCTION bool cuts_cell(Vec3<Real> lo, Real a) const {
     const Real y1 = lo.y + a;
     return (lo.y < y_lo && y1 > y_lo) || (lo.y < y_hi && y1 > y_hi);

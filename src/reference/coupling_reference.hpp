@@ -10,6 +10,7 @@ namespace mpcflow::reference {
 struct SurfaceSpec {
   std::vector<std::array<int, 3>> tri;       // counter-clockwise seen from outside
   std::vector<std::array<double, 3>> x0, x1;  // vertex positions at the start and end of the step
+  std::vector<int> membrane;                  // per triangle
 };
 struct BounceSpec {
   double h, g;         // step, gravity along z
@@ -35,4 +36,46 @@ template <class Real>
 BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall, const BoxSpec<Real>& box,
                                   const SurfaceSpec& surface, std::vector<std::array<double, 3>>& vertex_v,
                                   const BounceSpec& spec);
+
+// The SRD collision (srd_collision_reference) with membrane vertices of mass vertex_mass as
+// further members: the vertices are sorted into the shifted cells (positions wrapped into the
+// box), the cell mean is mass-weighted over solvent, vertices and virtual particles, vertices are
+// rotated and rescaled like the solvent, the thermostat's Gamma shape is 3(n_all - 1)/2.
+template <class Real>
+void srd_collision_with_vertices_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                                           std::array<Real, 3> shift, const BoxSpec<Real>& box,
+                                           const WallSpec<Real>& wall, const CollisionSpec& spec,
+                                           Particles<Real>& vertices, double vertex_mass);
+
+// Label of each point for the surface at x1: the lowest membrane whose winding number (sum of
+// the triangles' solid angles, Van Oosterom & Strackee 1983, over 4 pi; triangles unwrapped to
+// the image nearest the point) exceeds 1/2, else -1.
+template <class Real>
+std::vector<int> label_reference(const std::vector<std::array<Real, 3>>& r, const SurfaceSpec& surface,
+                                 const BoxSpec<Real>& box);
+struct LeakCountReference {
+  int wrong = 0, restored = 0;
+};
+// Every particle whose winding-number label differs from `label` is moved to the nearest point
+// of the membrane it crossed (brute force over that membrane's triangles: the plane's foot if it
+// is inside the triangle, else the nearest point of its edges), then `push` along that
+// triangle's normal towards its label's side; if it then tests right it is restored, else its
+// label becomes the side found. Velocities are not touched.
+template <class Real>
+LeakCountReference check_leaks_reference(Particles<Real>& p, std::vector<int>& label, const SurfaceSpec& surface,
+                                         const BoxSpec<Real>& box, double push);
+
+// For each quad (a, b, c, d) of vertex positions x (periodic box), 1 if a solvent particle lies
+// inside its tetrahedron (barycentric coordinates from Cramer's rule all positive), else 0:
+// every particle against every quad.
+template <class Real>
+std::vector<int> flip_veto_reference(const std::vector<std::array<int, 4>>& quads, const std::vector<std::array<double, 3>>& x,
+                                     const std::vector<std::array<Real, 3>>& solvent, const BoxSpec<Real>& box);
+
+// Repulsive wall for membrane vertices: U(delta) = strength (range/delta - 1)^2 for a distance
+// delta < range from the wall, force along the inward wall normal. Returns the forces; `outside`
+// counts vertices at or beyond the wall.
+std::vector<std::array<double, 3>> vertex_wall_reference(const std::vector<std::array<double, 3>>& x,
+                                                         const WallSpec<double>& wall, double range, double strength,
+                                                         int& outside);
 }  // namespace mpcflow::reference

@@ -7,18 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include "src/reference/coupling_reference.hpp"
+#include "src/reference/vector_ops.hpp"
 #include "src/reference/wall_reference.hpp"
 
 namespace mpcflow::reference {
 namespace {
-using V3 = std::array<double, 3>;
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 add(const V3& a, const V3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-V3 scale(double s, const V3& a) { return {s * a[0], s * a[1], s * a[2]}; }
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+using namespace vec;
 double nearest_image(double x, double L) { return x - L * std::floor(x / L + 0.5); }
 
 // Real roots of c3 s^3 + c2 s^2 + c1 s + c0, unsorted.

@@ -5,8 +5,10 @@
 // the thermostat, the relative kinetic energy about the real mean is rescaled to a Gamma(3(n-1)/2,
 // kT) draw (Marsaglia–Tsang with the same random stream as the kernel). Mirror mode: the
 // virtual particles are first the images (-v) of the fill - n real particles nearest the wall.
+// With membrane vertices (srd_collision_with_vertices_reference) the means are mass-weighted.
 #include <algorithm>
 #include <cmath>
+#include "src/reference/coupling_reference.hpp"
 #include "src/reference/random_reference.hpp"
 #include "src/reference/wall_reference.hpp"
 
@@ -36,22 +38,29 @@ double gamma_draw(double shape, RandomStream& rng) {
   }
 }
 
-}  // namespace
-
+// The collision of every cell; `vert` (may be null) are further members of mass vmass, listed
+// per cell in vmembers: mass-weighted means, rotated and rescaled like the solvent.
 template <class Real>
-void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
-                             std::array<Real, 3> shift, const BoxSpec<Real>& box,
-                             const WallSpec<Real>& wall, const CollisionSpec& spec) {
+void collide(Particles<Real>& p, const std::vector<std::vector<int>>& members, std::array<Real, 3> shift,
+             const BoxSpec<Real>& box, const WallSpec<Real>& wall, const CollisionSpec& spec, Particles<Real>* vert,
+             const std::vector<std::vector<int>>& vmembers, double vmass) {
   for (size_t c = 0; c < members.size(); ++c) {
     const auto& list = members[c];
-    const int n = int(list.size());
-    if (n == 0) continue;
-    std::array<double, 3> u{0, 0, 0};
+    static const std::vector<int> none;
+    const auto& vlist = vert ? vmembers[c] : none;
+    const int n = int(list.size()), n_all = n + int(vlist.size());
+    if (n_all == 0) continue;
+    std::array<double, 3> total{0, 0, 0};
     for (int i : list)
-      for (int d = 0; d < 3; ++d) u[d] += p.v[i][d];
-    std::array<double, 3> total = u;
-    for (auto& x : u) x /= n;
-    double mass = n;
+      for (int d = 0; d < 3; ++d) total[d] += p.v[i][d];
+    double real_mass = n;
+    for (int j : vlist) {
+      for (int d = 0; d < 3; ++d) total[d] += vmass * vert->v[j][d];
+      real_mass += vmass;
+    }
+    std::array<double, 3> u;
+    for (int d = 0; d < 3; ++d) u[d] = total[d] / real_mass;
+    double mass = real_mass;
     const int ix = int(c) % box.nx, iy = (int(c) / box.nx) % box.ny, iz = int(c) / (box.nx * box.ny);
     const std::array<double, 3> lo{ix * double(box.a) + shift[0], iy * double(box.a) + shift[1],
                                    iz * double(box.a) + shift[2]};
@@ -69,8 +78,8 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
       RandomStream vr(spec.seed, 6u /* virtual_particles */, spec.step, uint32_t(c));
       const double sd = std::sqrt(resting * spec.kT);
       for (int d = 0; d < 3; ++d) total[d] += sd * vr.normal();
-      mass = spec.fill;
-    } else if (n == 1) {
+      mass = real_mass + (spec.fill - n);
+    } else if (n_all == 1) {
       continue;  // a lone particle in the bulk collides with nothing
     }
     std::array<double, 3> vcm;
@@ -78,11 +87,14 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
     RandomStream ar(spec.seed, 4u /* collision: axis, then thermostat */, spec.step, uint32_t(c));
     const Mat3 R = rotation_matrix(ar.unit_vector(), spec.alpha);
     double scale = 1.0;
-    if (spec.thermostat && n >= 2) {
+    if (spec.thermostat && n_all >= 2) {
       double e = 0;
       for (int i : list)
         for (int d = 0; d < 3; ++d) e += 0.5 * (p.v[i][d] - u[d]) * (p.v[i][d] - u[d]);
-      const double target = spec.kT * gamma_draw(1.5 * (n - 1), ar);
+      for (int j : vlist)
+        for (int d = 0; d < 3; ++d) e += 0.5 * vmass * (vert->v[j][d] - u[d]) * (vert->v[j][d] - u[d]);
+      // 3(n_all - 1) quadratic degrees of freedom whatever the masses
+      const double target = spec.kT * gamma_draw(1.5 * (n_all - 1), ar);
       if (e > 0) scale = std::sqrt(target / e);
     }
     // new real mean: vcm + R (u - vcm); new velocity: that + scale R (v - u)
@@ -91,17 +103,51 @@ void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<i
       mean_after[a] = vcm[a];
       for (int b = 0; b < 3; ++b) mean_after[a] += R[a][b] * (u[b] - vcm[b]);
     }
-    for (int i : list) {
+    auto update = [&](std::array<Real, 3>& w) {
       std::array<double, 3> rel;
-      for (int d = 0; d < 3; ++d) rel[d] = p.v[i][d] - u[d];
+      for (int d = 0; d < 3; ++d) rel[d] = w[d] - u[d];
       for (int a = 0; a < 3; ++a) {
         double rot = 0;
         for (int b = 0; b < 3; ++b) rot += R[a][b] * rel[b];
-        p.v[i][a] = Real(mean_after[a] + scale * rot);
+        w[a] = Real(mean_after[a] + scale * rot);
       }
-    }
+    };
+    for (int i : list) update(p.v[i]);
+    for (int j : vlist) update(vert->v[j]);
   }
 }
+}  // namespace
+
+template <class Real>
+void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                             std::array<Real, 3> shift, const BoxSpec<Real>& box,
+                             const WallSpec<Real>& wall, const CollisionSpec& spec) {
+  collide<Real>(p, members, shift, box, wall, spec, nullptr, {}, 0.0);
+}
+
+template <class Real>
+void srd_collision_with_vertices_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                                           std::array<Real, 3> shift, const BoxSpec<Real>& box,
+                                           const WallSpec<Real>& wall, const CollisionSpec& spec,
+                                           Particles<Real>& vertices, double vertex_mass) {
+  // the vertices' cells: positions wrapped into the box (membranes are not wrapped)
+  Particles<Real> wrapped = vertices;
+  const double L[3] = {double(box.a) * box.nx, double(box.a) * box.ny, double(box.a) * box.nz};
+  for (auto& r : wrapped.r)
+    for (int d = 0; d < 3; ++d) r[d] = Real(r[d] - L[d] * std::floor(r[d] / L[d]));
+  std::vector<int> cell;
+  std::vector<std::vector<int>> vmembers;
+  cell_list_reference(wrapped, shift, box, cell, vmembers);
+  collide<Real>(p, members, shift, box, wall, spec, &vertices, vmembers, vertex_mass);
+}
+template void srd_collision_with_vertices_reference<float>(Particles<float>&, const std::vector<std::vector<int>>&,
+                                                           std::array<float, 3>, const BoxSpec<float>&,
+                                                           const WallSpec<float>&, const CollisionSpec&,
+                                                           Particles<float>&, double);
+template void srd_collision_with_vertices_reference<double>(Particles<double>&, const std::vector<std::vector<int>>&,
+                                                            std::array<double, 3>, const BoxSpec<double>&,
+                                                            const WallSpec<double>&, const CollisionSpec&,
+                                                            Particles<double>&, double);
 
 template void srd_collision_reference<float>(Particles<float>&, const std::vector<std::vector<int>>&,
                                              std::array<float, 3>, const BoxSpec<float>&,
