@@ -5,8 +5,8 @@
 // tested again, and a particle found on the other side of its membrane is put back.
 //
 // Point in mesh: crossing parity of the ray from the point along +z. Triangles are binned into
-// columns along z (triangle_bins.hpp with nz = 1), so a point tests only the ~20 triangles over
-// its column. A triangle is crossed when the point's xy lies in the triangle's xy projection and
+// columns along z of width a/2 (triangle_bins.hpp with nz = 1), so a point tests only the few
+// triangles over its column. A triangle is crossed when the point's xy lies in the triangle's xy projection and
 // the triangle's plane is above it there. Watertight on shared edges: the edge functions are 2D
 // cross products of the vertices relative to the point, exactly antisymmetric under swapping an
 // edge's ends, and a zero is resolved by the edge's direction (lexicographic order of its ends),
@@ -55,7 +55,7 @@ template <class Real, class Space> struct MeshInside {
   Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> tri;
   View1<int, Space> membrane_id;  // per vertex
   TriangleBins<Real, Space> columns;
-  Grid<Real> column_grid;  // nz = 1
+  Grid<Real> column_grid;  // columns a/2 wide, nz = 1
   Kokkos::View<Real* [3], Kokkos::LayoutLeft, typename Space::memory_space> centre;  // per membrane
 
   KOKKOS_INLINE_FUNCTION int operator()(Vec3<Real> p) const {
@@ -63,11 +63,17 @@ template <class Real, class Space> struct MeshInside {
     const int ix = math::imod(int(math::floor(p.x / column_grid.a)), column_grid.nx);
     const int iy = math::imod(int(math::floor(p.y / column_grid.a)), column_grid.ny);
     const int c = iy * column_grid.nx + ix;
+    int m_last = -1;
+    Vec3<Real> cm{0, 0, 0}, pc{0, 0, 0};  // centre of membrane m_last, the point relative to it
     for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {
       const int t = columns.member(k), m = membrane_id(tri(t, 0));
-      const Vec3<Real> cm = load3(centre, m);
+      if (m != m_last) {
+        cm = load3(centre, m);
+        pc = min_image(p - cm, columns.L);
+        m_last = m;
+      }
       const Vec3<Real> tc{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)};
-      const Vec3<Real> dc = min_image(tc - cm, columns.L) - min_image(p - cm, columns.L);
+      const Vec3<Real> dc = min_image(tc - cm, columns.L) - pc;
       if (math::fabs(dc.x) > columns.bounds(t, 3) || math::fabs(dc.y) > columns.bounds(t, 4)) continue;
       const SweptTriangle<Real> s = columns.relative(t, dc);
       if (ray_crosses(s.a0, s.b0, s.c0)) parity ^= uint64_t(1) << m;
@@ -89,7 +95,7 @@ void build_mesh_inside(const Space& space, MeshInside<Real, Space>& in,
   if (int(in.centre.extent(0)) != nm) in.centre = decltype(in.centre)("coupling::membrane_centre", nm);
   in.tri = tri;
   in.membrane_id = membrane_id;
-  in.column_grid = {grid.nx, grid.ny, 1, grid.a};
+  in.column_grid = {2 * grid.nx, 2 * grid.ny, 1, Real(0.5) * grid.a};  // a/2 wide: ~1/3 the triangles of a
   bin_triangles(space, in.columns, tri, x, x, in.column_grid, box_of(grid));
   const auto centre = in.centre;
   Kokkos::parallel_for(
