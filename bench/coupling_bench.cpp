@@ -101,6 +101,19 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
     hits += stats(0);
   });
   state.counters["hits_per_step"] = double(hits) / double(state.iterations());
+  // particles that take the bounce-back path (their free flight's box touches an occupied bin)
+  int near = 0;
+  const auto x = c.s.x, v = c.s.v;
+  const auto mb = c.mb;
+  const Real h = c.sp.h, g = c.sp.g;
+  Kokkos::parallel_reduce(
+      "bench::near", Kokkos::RangePolicy<Exec>(0, c.s.size()),
+      KOKKOS_LAMBDA(const int i, int& n) {
+        const Vec3<Real> u = load3(v, i);
+        n += mb.near(load3(x, i), Vec3<Real>{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h});
+      },
+      near);
+  state.counters["near_fraction"] = double(near) / double(c.s.size());
 }
 template <class Real> void BM_TriangleBins(benchmark::State& state) {
   CellInCapillary<Real> c;

@@ -174,3 +174,28 @@ TYPED_TEST(BounceBack, SerialEqualsDefaultBitwise) {
   EXPECT_EQ(a.p.v, b.p.v);
   EXPECT_EQ(a.vertex_v, b.vertex_v);
 }
+
+// No leak: after a step of the bounce-back, every particle is on the same side of each membrane
+// (at x1) as it was (at x0), by the winding-number reference. Two jittered, drifting spheres
+// across z = 0 and 2e4 fast particles (about 950 hits): none may change side.
+TYPED_TEST(BounceBack, KeepsEveryParticleOnItsSide) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = slit_box<Real>();
+  const auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
+  auto at_start = surf;
+  at_start.x1 = surf.x0;
+  const auto p = random_particles<Real>(20000, box, reference::WallSpec<Real>{}, 31u, 2.0, 0.2);
+  const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
+  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, Real(0.2), Real(0.3), Real(10), true);
+  ASSERT_GT(k.hits, 600);
+  const auto before = reference::label_reference(p.r, at_start, box);
+  const auto after = reference::label_reference(k.p.r, surf, box);
+  int changed = 0, inside = 0;
+  for (size_t i = 0; i < p.r.size(); ++i) {
+    changed += before[i] != after[i];
+    inside += before[i] >= 0;
+  }
+  EXPECT_EQ(changed, 0);
+  EXPECT_GT(inside, 1000);
+}
