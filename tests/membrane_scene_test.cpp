@@ -48,7 +48,9 @@ TEST(MembraneScene, RejectsBadValuesNamingTheKey) {
   // V* > 1: the sphere of area 407 holds 407^1.5 / (6 sqrt(pi)) = 772.09; just below it is allowed
   expect(error_of({"membrane.volume=2000"}), {"membrane.volume", "2000", "772.0", "membrane.area", "407"});
   EXPECT_EQ(error_of({"membrane.volume=772.0"}), "");
-  expect(error_of({}, "[membrane]\nkappa = 10\n[solvent]\ndensity = 10\n"), {"coupling"});
+  // a wall without [solvent]: the membrane would run standalone, so the wall is refused
+  expect(error_of({}, "[membrane]\nkappa = 10\n[wall]\ntype = \"cylinder\"\n"), {"wall.type", "cylinder", "[solvent]"});
+  expect(error_of({"membrane.count=2"}), {"membrane.count", "2", "allowed: 1"});
   EXPECT_EQ(error_of({}), "");
 }
 

@@ -1,5 +1,6 @@
 // Assembles the pipeline from the scene: precision x wall x thermostat are chosen here, once,
 // so the kernels carry no run-time switches for them.
+#include "src/pipeline/coupled_pipeline.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"
 #include "src/pipeline/solvent_pipeline.hpp"
 #include "kernels/walls/cylinder_wall.hpp"
@@ -10,6 +11,10 @@ namespace mpcflow {
 namespace {
 template <class Real, class Exec, class Wall>
 std::unique_ptr<Pipeline> with_thermostat(const Scene& s, const Wall& w, observables::ProfileGeometry<Real> g, int bins) {
+  if (s.coupled()) {
+    if (s.solvent.thermostat == "mbs") return std::make_unique<CoupledPipeline<Real, Exec, Wall, true>>(s, w, g, bins);
+    return std::make_unique<CoupledPipeline<Real, Exec, Wall, false>>(s, w, g, bins);
+  }
   if (s.solvent.thermostat == "mbs") return std::make_unique<SolventPipeline<Real, Exec, Wall, true>>(s, w, g, bins);
   return std::make_unique<SolventPipeline<Real, Exec, Wall, false>>(s, w, g, bins);
 }
@@ -31,7 +36,7 @@ template <class Real, class Exec> std::unique_ptr<Pipeline> with_wall(const Scen
 }
 
 template <class Exec> std::unique_ptr<Pipeline> with_precision(const Scene& s) {
-  if (s.membrane.enabled) {
+  if (s.membrane.enabled && !s.solvent_enabled) {
     if (s.run.precision == "float") return std::make_unique<MembranePipeline<float, Exec>>(s);
     return std::make_unique<MembranePipeline<double, Exec>>(s);
   }

@@ -11,6 +11,7 @@
 #include "src/io/membrane_vtp.hpp"
 #include "src/pipeline/membrane_checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/scene/membrane_start.hpp"
 #include "src/state/host_snapshot.hpp"
 
 namespace mpcflow {
@@ -31,13 +32,6 @@ inline MembraneModel membrane_model(const MembraneSection& m, const MembraneMesh
   p.volume_ramp_steps = m.volume_ramp_steps;
   p.seed = seed;
   return p;
-}
-
-// The initial mesh of a [membrane] section: sphere of mean triangle area S0, optionally oblate.
-inline MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
-  MembraneMesh mesh = make_sphere_mesh(m.vertices, sphere_radius_for_triangle_area(m.vertices, m.area / (2 * m.vertices - 4)));
-  if (m.initial_shape == "oblate") deform_to_oblate(mesh, m.oblate_ratio);
-  return mesh;
 }
 
 template <class Real, class Exec> class MembranePipeline final : public Pipeline {

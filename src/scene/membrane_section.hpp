@@ -1,7 +1,7 @@
 #pragma once
 // The [membrane] section of a scene (keys in configs/README.md): one closed membrane,
 // fluid vesicle or RBC (fluid bilayer + fixed spring network), standalone with a Langevin
-// thermostat (coupling to the solvent comes with the coupling stages).
+// thermostat, or coupled to the solvent when the scene has a [solvent] section.
 #include <cstdint>
 #include <string>
 
@@ -13,7 +13,9 @@ struct MembraneSection {
   std::string model = "fluid";   // "fluid" | "rbc"
   int vertices = 500;
   double area = 407, volume = 450;         // targets: S0 = area / (2 vertices - 4), V0
-  std::string initial_shape = "oblate";    // "sphere" | "oblate"
+  std::string initial_shape = "oblate";    // "sphere" | "oblate" (built-in start)
+  std::string initial_mesh;                // a .vtp mesh instead (resolved path), e.g. a relaxed RBC
+  int count = 1;                           // coupled scene: membranes spaced along the capillary
   double oblate_ratio = 0.7;               // z axis / equatorial axis of the initial ellipsoid
   int volume_ramp_steps = 5000;
   double kappa = 20, k_area = 4000, k_volume = 1, k_el = 0;

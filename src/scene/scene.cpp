@@ -1,7 +1,10 @@
 #include "src/scene/scene.hpp"
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <sstream>
+#include "src/io/membrane_vtp.hpp"
+#include "src/scene/membrane_start.hpp"
 #include "src/scene/scene_warnings.hpp"
 #include "src/scene/toml_reader.hpp"
 
@@ -95,6 +98,21 @@ int64_t Scene::n_particles() const {
   return int64_t(std::llround(solvent.density * fluid_volume() / std::pow(box.cell, 3)));
 }
 
+// A coupled scene (membrane in the solvent): the membrane's integration follows the solvent's
+// collision step h (membrane.dt does not apply) and has no Langevin friction (the collisions are
+// its heat bath). Default substeps: h / n_sub <= 0.0084, stable with k_S = 4000 (3 at h = 0.025,
+// as the engine benchmark runs).
+static void check_coupled_membrane(TomlReader& in, Scene& s) {
+  for (const char* key : {"membrane.dt", "membrane.friction", "membrane.kT"})
+    if (in.has(key))
+      throw SceneError(std::string("scene key '") + key + "': not used in a coupled scene (membrane and solvent: step "
+                       "solvent.dt, heat bath the collisions at solvent.kT); allowed: leave it out");
+  if (!in.has("membrane.substeps")) s.membrane.substeps = int(std::ceil(s.solvent.dt / 0.0084 - 1e-9));
+  s.membrane.dt = s.solvent.dt;
+  s.membrane.friction = 0;
+  s.membrane.kT = s.solvent.kT;
+}
+
 Scene parse_scene(const toml::table& table) {
   TomlReader in(table);
   Scene s;
@@ -163,9 +181,13 @@ Scene parse_scene(const toml::table& table) {
                      num(span) + "; at most 1e6 allowed");
   parse_membrane_section(in, s.membrane);
   s.solvent_enabled = !s.membrane.enabled || in.has_section("solvent");
-  if (s.membrane.enabled && (s.solvent_enabled || s.flow()))
-    throw SceneError("scene: a [membrane] runs standalone for now (no [solvent] section, wall.type = \"none\"); "
-                     "coupling a membrane to the solvent is not available in this version");
+  if (s.membrane.enabled && !s.solvent_enabled && s.flow())
+    throw SceneError("scene key 'wall.type' = \"" + w.type + "\": a [membrane] without [solvent] runs standalone; allowed: "
+                     "\"none\", or add a [solvent] section for a membrane in the flowing solvent");
+  if (s.coupled()) check_coupled_membrane(in, s);
+  else if (s.membrane.enabled && s.membrane.count != 1)
+    throw SceneError("scene key 'membrane.count' = " + std::to_string(s.membrane.count) +
+                     ": a standalone membrane scene holds one membrane; allowed: 1 (more in a coupled scene)");
   in.reject_unknown_keys();
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
@@ -175,6 +197,30 @@ Scene parse_scene(const toml::table& table) {
     check_stream_displacement(s);
   }
   return s;
+}
+
+// membrane.initial_mesh: relative to the scene file's directory if the file is there, else to
+// the working directory; read once here so that a bad file fails before the run.
+static void resolve_initial_mesh(MembraneSection& m, const std::string& scene_path) {
+  const std::string given = m.initial_mesh;
+  std::string chosen = given;
+  if (!given.empty() && given[0] != '/' && !scene_path.empty()) {
+    const size_t slash = scene_path.find_last_of('/');
+    const std::string beside = (slash == std::string::npos ? std::string(".") : scene_path.substr(0, slash)) + "/" + given;
+    if (std::ifstream(beside).good()) chosen = beside;
+  }
+  MembraneMesh mesh;
+  try {
+    mesh = read_membrane_vtp(chosen);
+  } catch (const std::exception& e) {
+    throw SceneError("scene key 'membrane.initial_mesh' = \"" + given + "\": " + e.what() +
+                     "; allowed: a closed-mesh .vtp written by mpcflow (membrane_*.vtp), relative to the scene file or the working directory");
+  }
+  if (mesh.n_membranes() != 1)
+    throw SceneError("scene key 'membrane.initial_mesh' = \"" + given + "\": the file holds " + std::to_string(mesh.n_membranes()) +
+                     " membranes; allowed: one (membrane.count makes copies)");
+  m.initial_mesh = chosen;
+  m.vertices = mesh.n_vertices();
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text) {
@@ -188,6 +234,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     throw SceneError(msg.str());
   }
   for (const auto& o : overrides) apply_override(t, o);
-  return parse_scene(t);
+  Scene s = parse_scene(t);
+  if (!s.membrane.initial_mesh.empty()) resolve_initial_mesh(s.membrane, path);
+  if (s.coupled()) coupled_initial_mesh(s);  // throws if the membranes do not fit
+  return s;
 }
 }  // namespace mpcflow

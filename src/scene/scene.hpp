@@ -61,6 +61,7 @@ struct Scene {
   std::string toml;  // the scene as run (file + overrides) as TOML text, copied into the run directory
 
   bool flow() const { return wall.type != "none"; }
+  bool coupled() const { return membrane.enabled && solvent_enabled; }  // a membrane in the solvent
   double fluid_volume() const;
   int64_t n_particles() const;
 };

@@ -1,0 +1,347 @@
+#pragma once
+// The coupled scene: solvent + capillary wall + membranes (docs/physics.md §7). One collision
+// step of length h:
+//   membrane   begin_step (x0 = x), n_sub velocity-Verlet substeps of h / n_sub (no Langevin:
+//              the collisions are the heat bath), the last force pass and half kick left open
+//   stream     solvent stream (+ gravity on the solvent only, + wall) fused with the cell count and
+//              the bounce-back on the triangles moving x0 -> x (kernels/coupling/
+//              membrane_bounce_back.hpp); then the counting sort's scan and scatter
+//   impulses   the recorded bounce impulses folded into the vertex velocities
+//   flips      (every membrane.flip_every steps) a flip sweep whose accepted flips are vetoed when
+//              their tetrahedron holds a solvent particle (flip_veto.hpp)
+//   finish     forces with the new bonds, closing half kick, stability check
+//   collision  SRD collision with the vertices as members of mass M_v (vertex_collision.hpp)
+//   leak check every run.sync_every steps: point-in-mesh against the labels, put back (leak_check.hpp);
+//              vertices beyond the wall stop the run (no vertex-wall force: see docs/physics.md §7)
+//   reorder    every run.reorder_every steps, the labels permuted with the particles.
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <Kokkos_Timer.hpp>
+#include "kernels/coupling/flip_veto.hpp"
+#include "kernels/coupling/leak_check.hpp"
+#include "kernels/coupling/membrane_bounce_back.hpp"
+#include "kernels/coupling/vertex_collision.hpp"
+#include "kernels/observables/cell_temperature.hpp"
+#include "kernels/observables/flow_profile.hpp"
+#include "src/io/checkpoint_views.hpp"
+#include "src/pipeline/membrane_pipeline.hpp"
+#include "src/state/solvent_state.hpp"
+
+namespace mpcflow {
+// Counters of the coupling since the start of the run.
+struct CouplingCounts {
+  int64_t bounces = 0;       // reflections on triangles
+  int64_t leaks = 0;         // particles found on the wrong side by the leak check
+  int64_t not_restored = 0;  // of those, left on the side found (label changed)
+  int64_t particle_steps = 0;
+};
+
+template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline final : public Pipeline {
+  using mem = typename Exec::memory_space;
+
+ public:
+  CoupledPipeline(const Scene& s, const Wall& wall, observables::ProfileGeometry<Real> profile, int n_bins)
+      : section_(s.membrane),
+        wall_(wall),
+        grid_{s.box.nx(), s.box.ny(), s.box.nz(), Real(s.box.cell)},
+        state_(int(s.n_particles()), grid_.n_cells()),
+        stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
+        reorder_every_(s.run.reorder_every),
+        check_every_(s.run.sync_every > 0 ? s.run.sync_every : 1),
+        profile_geom_(profile),
+        profile_bins_("mpcflow::profile_bins", n_bins),
+        label_("coupling::label", int(s.n_particles())),
+        label_spare_("coupling::label2", int(s.n_particles())),
+        times_{{"membrane_md"}, {"stream_bounce_count"}, {"cell_sort"}, {"bounce_impulses"}, {"flip_sweep"},
+               {"membrane_finish"}, {"collision"}, {"leak_check"}, {"reorder"}, {"observables"}} {
+    const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
+    const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
+    collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,
+                s.wall.virtual_particles == "mirror", s.run.seed, 0u};
+    const Wall w = wall;
+    initialize_solvent(state_, coupling::box_of(grid_), Real(s.solvent.kT), s.run.seed,
+                       [w](Vec3<Real> r) { return w.inside(r); });
+    // membranes: the section's model at the collision step h, no Langevin friction
+    const MembraneMesh mesh = coupled_initial_mesh(s);
+    model_ = membrane_model(section_, mesh, s.run.seed);
+    model_.dt = s.solvent.dt;
+    model_.gamma = 0;
+    model_.kBT = s.solvent.kT;
+    model_.box_z = s.box.lz;
+    ms_ = MembraneState<Real, Exec>::from_mesh(mesh, std::vector<double>(mesh.n_membranes(), section_.volume), s.box.lz);
+    network_pending_ = model_.spring_network && section_.network_step > 0;
+    if (network_pending_) model_.spring_network = false;
+    else if (model_.spring_network) ms_.freeze_spring_network();
+    dyn_ = std::make_unique<MembraneDynamics<Real, Exec>>(model_, ms_);
+    dyn_->compute_forces(ms_);
+    vertex_cells_ = solvent::CellList<Exec>(ms_.n_vertices(), grid_.n_cells(), 0);
+    bounce_.p = coupling::BounceParams<Real>::defaults(Real(1));
+    bounce_.hits = coupling::HitBuffer<Real, Exec>(std::max(4096, 16 * int(ms_.topo.triangles.extent(0))));
+    bounce_.m.grid = grid_;
+    // labels: inside membrane k or outside (-1), by the point-in-mesh test at the start
+    coupling::build_mesh_inside(Exec(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    coupling::label_particles(Exec(), state_.x, label_, inside_);
+    Kokkos::fence();
+  }
+
+  void advance(uint32_t step) override {
+    const Exec exec;
+    shift_ = solvent::grid_shift<Real>(collide_.seed, step, grid_.a);
+    if (network_pending_ && int64_t(step) == section_.network_step) {
+      dyn_->enable_spring_network(ms_, section_.k_el);
+      network_pending_ = false;
+    }
+    try {
+      stage(0, [&] {
+        dyn_->begin_step(ms_);
+        dyn_->run_substeps(ms_);
+      });
+      const auto tri = ms_.topo.triangles;
+      bounce_.m.tri = tri;
+      bounce_.m.x0 = ms_.x0;
+      bounce_.m.x1 = ms_.x;
+      stage(1, [&] {
+        coupling::bin_triangles(exec, bounce_.m.bins, tri, ms_.x0, ms_.x, grid_, coupling::box_of(grid_));
+        coupling::stream_bounce_back_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
+                                               state_.cells);
+      });
+      stage(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
+      stage(3, [&] {
+        int n_hits = 0;
+        Kokkos::deep_copy(n_hits, Kokkos::subview(bounce_.hits.stats, 0));
+        counts_.bounces += n_hits;
+        const int lost = coupling::apply_bounce_impulses(exec, bounce_.hits, tri, ms_.v, Real(model_.mass));
+        if (lost > 0)
+          throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(n_hits) +
+                                 " membrane bounces overflowed the hit buffer of " +
+                                 std::to_string(bounce_.hits.capacity()) + " (solvent too fast near the membrane?)");
+      });
+      if (dyn_->flip_due())
+        stage(4, [&] {
+          const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
+          dyn_->flip_sweep(ms_, veto);
+        });
+      stage(5, [&] { dyn_->finish_step(ms_); });
+    } catch (const MembraneInstabilityError& e) {
+      throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
+    }
+    collide_.step = step;
+    stage(6, [&] {
+      coupling::build_vertex_cell_list(exec, ms_.x, shift_, grid_, vertex_cells_);
+      solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
+                                                 coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
+    });
+    counts_.particle_steps += state_.size();
+    if (step % uint32_t(check_every_) == 0) stage(7, [&] { leak_check(); });
+    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage(8, [&] { reorder(exec); });
+    if (step % uint32_t(check_every_) == 0) check_state(step);
+    last_step_ = step + 1;
+  }
+
+  void check_state(int64_t step) override {
+    int out = 0;
+    Kokkos::deep_copy(out, escaped_);
+    if (out > 0)
+      throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(out) +
+                             " solvent particles ended outside the wall (bounce-back failed: check solvent.dt)");
+    const int beyond = vertices_beyond_wall();
+    if (beyond > 0)
+      throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(beyond) +
+                             " membrane vertices at or beyond the wall (the coupled scene has no vertex-wall force: "
+                             "the membrane is too close to the wall; use a wider wall.radius or a slower flow)");
+  }
+
+  Sample sample() override {
+    Sample out;
+    stage(9, [&] {
+      const Exec exec;
+      const auto t = observables::cell_temperature(exec, state_.v, state_.cells);
+      Kokkos::deep_copy(profile_bins_, 0.0);
+      observables::flow_profile(exec, state_.x, state_.v, profile_geom_, profile_bins_);
+      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), profile_bins_);
+      out.temperature = t.temperature();
+      out.kinetic_energy = t.ekin;
+      out.mean_vz = t.pz / state_.size();
+      out.profile.resize(h.extent(0));
+      for (size_t k = 0; k < h.extent(0); ++k) out.profile[k] = {h(k, 0), h(k, 1)};
+      // total momentum: solvent (mass 1) + vertices (mass M_v), conserved without wall and gravity
+      const auto mp = membrane_momentum();
+      out.momentum = {t.px + mp[0], t.py + mp[1], t.pz + mp[2]};
+      const MembraneMesh mesh = ms_.to_mesh();
+      const auto eb = dyn_->bending_energy(ms_);
+      for (int m = 0; m < mesh.n_membranes(); ++m) out.membranes.push_back({analyse_membrane(mesh, m), eb[m]});
+      const double vves = mp[2] / (model_.mass * ms_.n_vertices());
+      const auto& sh = out.membranes[0].shape;
+      series_ << last_step_ << ',' << last_step_ * model_.dt << ',' << out.temperature << ',' << vves << ','
+              << solvent_outside_vz() << ',' << out.mean_vz << ',' << sh.reduced_volume << ',' << sh.asphericity << ','
+              << sh.shape_class << ',' << counts_.bounces << ',' << counts_.leaks << ',' << counts_.not_restored << ','
+              << dyn_->flips().accepted << '\n';
+    });
+    return out;
+  }
+
+  void write_outputs(const std::string& dir) const override {
+    io::write_file_atomic(dir + "/coupled_timeseries.csv",
+                          "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,shape_class,bounces,leaks,"
+                          "leaks_not_restored,flips_accepted\n" + series_.str());
+    const MembraneMesh mesh = ms_.to_mesh();
+    std::ostringstream name;
+    name << dir << "/membrane_" << std::setw(9) << std::setfill('0') << last_step_ << ".vtp";
+    write_membrane_vtp(name.str(), mesh, mean_curvature(mesh, dyn_->curvature_vectors(ms_)));
+  }
+
+  // Checkpoints: the solvent, its labels, the membranes (membrane_checkpoint.hpp) and the
+  // counters. The output records (coupled_timeseries.csv) restart empty on a resume.
+  void save_state(io::CheckpointWriter& w) const override {
+    io::put_view(w, "solvent.x", state_.x);
+    io::put_view(w, "solvent.v", state_.v);
+    io::put_view(w, "coupling.label", label_);
+    save_membrane_state(w, ms_, *dyn_);
+    w.put_scalar<int32_t>("membrane.network_pending", network_pending_);
+    const std::vector<int64_t> c{counts_.bounces, counts_.leaks, counts_.not_restored, counts_.particle_steps};
+    w.put("coupling.counts", c);
+  }
+  void load_state(const io::CheckpointReader& r, bool resume) override {
+    io::get_view(r, "solvent.x", state_.x);
+    io::get_view(r, "solvent.v", state_.v);
+    io::get_view(r, "coupling.label", label_);
+    load_membrane_state(r, ms_, *dyn_);
+    network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
+    if (!resume) return;
+    const auto c = r.get<int64_t>("coupling.counts");
+    if (c.size() != 4) throw io::CheckpointError(r.origin() + ": coupling.counts of another version");
+    counts_ = {c[0], c[1], c[2], c[3]};
+  }
+
+  int n_particles() const override { return state_.size() + ms_.n_vertices(); }
+  const std::vector<StageTime>& stage_times() const override { return times_; }
+  // Solvent x, v then vertex x, v.
+  std::vector<double> positions_and_velocities() const override {
+    auto a = host_snapshot(state_.x, state_.v);
+    const auto b = host_snapshot(ms_.x, ms_.v);
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }
+
+  const CouplingCounts& counts() const { return counts_; }
+  // Per label (-1 outside, then membranes 0, 1, ...): how many solvent particles carry it.
+  std::vector<int64_t> label_census() const {
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), label_);
+    std::vector<int64_t> n(ms_.n_membranes() + 1, 0);
+    for (size_t i = 0; i < h.extent(0); ++i) ++n[h(i) + 1];
+    return n;
+  }
+  // Particles whose label disagrees with a fresh point-in-mesh test of the current state.
+  int label_mismatches() {
+    const Exec exec;
+    View1<int, Exec> fresh("coupling::fresh_label", state_.size());
+    coupling::build_mesh_inside(exec, inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    coupling::label_particles(exec, state_.x, fresh, inside_);
+    int bad = 0;
+    const auto lab = label_;
+    Kokkos::parallel_reduce(
+        "coupling::label_mismatches", Kokkos::RangePolicy<Exec>(exec, 0, state_.size()),
+        KOKKOS_LAMBDA(const int i, int& n) { n += fresh(i) != lab(i); }, bad);
+    return bad;
+  }
+
+ private:
+  void leak_check() {
+    const Exec exec;
+    const auto tri = ms_.topo.triangles;
+    coupling::build_mesh_inside(exec, inside_, tri, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    // the bins at the final positions and bonds (flips changed the bounce-back's triangles)
+    coupling::bin_triangles(exec, near_, tri, ms_.x, ms_.x, grid_, coupling::box_of(grid_));
+    const auto c = coupling::check_leaks(exec, state_.x, label_, state_.cells, shift_, grid_, inside_, near_, bounce_.p.push);
+    counts_.leaks += c.wrong;
+    counts_.not_restored += c.wrong - c.restored;
+  }
+
+  void reorder(const Exec& exec) {
+    const auto members = state_.cells.members;
+    const auto lab = label_, spare = label_spare_;
+    Kokkos::parallel_for(
+        "coupling::reorder_labels", Kokkos::RangePolicy<Exec>(exec, 0, state_.size()),
+        KOKKOS_LAMBDA(const int k) { spare(k) = lab(members(k)); });
+    std::swap(label_, label_spare_);
+    state_.reorder(exec);
+  }
+
+  int vertices_beyond_wall() const {
+    if constexpr (!walls::has_wall<Wall>::value) return 0;
+    const Wall w = wall_;
+    const auto x = ms_.x;
+    const Real lz = grid_.Lz();
+    int out = 0;
+    Kokkos::parallel_reduce(
+        "coupling::vertices_beyond_wall", Kokkos::RangePolicy<Exec>(0, ms_.n_vertices()),
+        KOKKOS_LAMBDA(const int i, int& n) {
+          Vec3<Real> r = load3(x, i);
+          r.z = math::wrap(r.z, lz);
+          n += !w.inside(r);
+        },
+        out);
+    return out;
+  }
+
+  std::array<double, 3> membrane_momentum() const {
+    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ms_.v);
+    std::array<double, 3> p{0, 0, 0};
+    for (int i = 0; i < ms_.n_vertices(); ++i)
+      for (int d = 0; d < 3; ++d) p[d] += model_.mass * double(v(i, d));
+    return p;
+  }
+
+  // Mean v_z of the solvent outside every membrane (label -1).
+  double solvent_outside_vz() const {
+    const auto v = state_.v;
+    const auto lab = label_;
+    double sum = 0;
+    int n = 0;
+    Kokkos::parallel_reduce(
+        "coupling::vsol", Kokkos::RangePolicy<Exec>(0, state_.size()),
+        KOKKOS_LAMBDA(const int i, double& s) { if (lab(i) < 0) s += double(v(i, 2)); }, sum);
+    Kokkos::parallel_reduce(
+        "coupling::nsol", Kokkos::RangePolicy<Exec>(0, state_.size()),
+        KOKKOS_LAMBDA(const int i, int& c) { c += lab(i) < 0; }, n);
+    return n > 0 ? sum / n : 0.0;
+  }
+
+  // Fenced stage timing on every call (host backends: free; a device build would sample it as
+  // SolventPipeline does).
+  template <class F> void stage(int k, F&& f) {
+    Kokkos::Timer t;
+    f();
+    Kokkos::fence();
+    times_[k].seconds += t.seconds();
+    ++times_[k].calls;
+  }
+
+  MembraneSection section_;
+  Wall wall_;
+  Grid<Real> grid_;
+  SolventState<Real, Exec> state_;
+  solvent::StreamParams<Real> stream_;
+  solvent::CollisionParams<Real> collide_{};
+  Vec3<Real> shift_{0, 0, 0};
+  int reorder_every_;
+  int check_every_;
+  observables::ProfileGeometry<Real> profile_geom_;
+  Kokkos::View<double* [2], Kokkos::LayoutRight, mem> profile_bins_;
+  View1<int, Exec> label_, label_spare_;
+  std::vector<StageTime> times_;
+  Kokkos::View<int, mem> escaped_{"mpcflow::escaped"};
+  MembraneModel model_;
+  MembraneState<Real, Exec> ms_;
+  std::unique_ptr<MembraneDynamics<Real, Exec>> dyn_;
+  bool network_pending_ = false;
+  solvent::CellList<Exec> vertex_cells_;
+  coupling::MembraneBounce<Real, Exec, Wall> bounce_;
+  coupling::MeshInside<Real, Exec> inside_;
+  coupling::TriangleBins<Real, Exec> near_;
+  CouplingCounts counts_;
+  std::ostringstream series_;
+  int64_t last_step_ = 0;
+};
+}  // namespace mpcflow

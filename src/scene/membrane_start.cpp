@@ -1,0 +1,41 @@
+#include "src/scene/membrane_start.hpp"
+#include <algorithm>
+#include <cmath>
+#include "src/analysis/membrane_placement.hpp"
+#include "src/io/membrane_vtp.hpp"
+
+namespace mpcflow {
+MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
+  if (!m.initial_mesh.empty()) return read_membrane_vtp(m.initial_mesh);
+  MembraneMesh mesh = make_sphere_mesh(m.vertices, sphere_radius_for_triangle_area(m.vertices, m.area / (2 * m.vertices - 4)));
+  if (m.initial_shape == "oblate") deform_to_oblate(mesh, m.oblate_ratio);
+  return mesh;
+}
+
+MembraneMesh coupled_initial_mesh(const Scene& s) {
+  const MembraneMesh one = membrane_initial_mesh(s.membrane);
+  const double cx = s.box.lx / 2, cy = s.box.ly / 2;
+  const MembraneMesh placed = place_coaxial(one, 0, {cx, cy, s.box.lz / 2});
+  double r_max = 0, z_lo = 1e300, z_hi = -1e300;
+  for (const auto& p : placed.x) {
+    r_max = std::max(r_max, std::hypot(p[0] - cx, p[1] - cy));
+    z_lo = std::min(z_lo, p[2]);
+    z_hi = std::max(z_hi, p[2]);
+  }
+  const int n = s.membrane.count;
+  if (s.wall.type == "cylinder" && r_max > s.wall.radius - s.box.cell)
+    throw SceneError("scene key 'wall.radius' = " + std::to_string(s.wall.radius) + ": the membrane reaches r = " +
+                     std::to_string(r_max) + " from the axis; allowed: radius >= " + std::to_string(r_max + s.box.cell) +
+                     " (one box.cell clearance)");
+  if (s.wall.type == "slit" && 2 * r_max > s.wall.width - 2 * s.box.cell)
+    throw SceneError("scene key 'wall.width' = " + std::to_string(s.wall.width) + ": the membrane is " +
+                     std::to_string(2 * r_max) + " wide; allowed: width >= " + std::to_string(2 * r_max + 2 * s.box.cell));
+  // the leak check takes each membrane in one periodic image: less than half the box each way
+  if (z_hi - z_lo > 0.9 * s.box.lz / n || 2 * r_max > 0.9 * std::min(s.box.lx, s.box.ly))
+    throw SceneError("scene key 'membrane.count' = " + std::to_string(n) + ": " + std::to_string(n) +
+                     " membranes of length " + std::to_string(z_hi - z_lo) + " and width " + std::to_string(2 * r_max) +
+                     " do not fit the box " + std::to_string(s.box.lx) + " x " + std::to_string(s.box.ly) + " x " +
+                     std::to_string(s.box.lz) + "; allowed: length < 0.9 box.lz / count, width < 0.9 box.lx, box.ly");
+  return capillary_train(placed, n, cx, cy, s.box.lz);
+}
+}  // namespace mpcflow

@@ -1,0 +1,155 @@
+// The coupled solvent + membrane step (src/pipeline/coupled_pipeline.hpp) on tiny systems:
+// momentum conservation, Serial = OpenMP bitwise, no leaks, a run through run_scene, and the
+// coupled scene's keys.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <filesystem>
+#include "kernels/walls/cylinder_wall.hpp"
+#include "kernels/walls/no_wall.hpp"
+#include "src/io/run_output.hpp"
+#include "src/pipeline/coupled_pipeline.hpp"
+#include "src/pipeline/run.hpp"
+
+using namespace mpcflow;
+
+namespace {
+// A 42-vertex vesicle (R ~ 2.2) in a periodic 8^3 box of 2560 particles: no wall, no gravity.
+const char* kBulk = R"(
+[run]
+seed = 5
+reorder_every = 9
+[box]
+lx = 8
+ly = 8
+lz = 8
+[solvent]
+density = 5
+gravity = 0
+thermostat = "none"
+[membrane]
+vertices = 42
+area = 60
+volume = 40
+initial_shape = "sphere"
+volume_ramp_steps = 0
+flip_every = 1
+)";
+// The same vesicle, smaller (R ~ 1.5), in a capillary R = 4 with flow.
+const char* kCapillary = R"(
+[run]
+seed = 11
+reorder_every = 7
+[box]
+lx = 10
+ly = 10
+lz = 10
+[solvent]
+density = 5
+gravity = 0.02
+[wall]
+type = "cylinder"
+radius = 4
+[membrane]
+vertices = 42
+area = 30
+volume = 14
+volume_ramp_steps = 0
+flip_every = 1
+)";
+
+using Exec = Kokkos::DefaultExecutionSpace;
+using BulkPipe = CoupledPipeline<double, Exec, walls::NoWall<double>, false>;
+using CapPipe = CoupledPipeline<double, Exec, walls::CylinderWall<double>, true>;
+
+BulkPipe bulk_pipeline(const Scene& s) {
+  return BulkPipe(s, walls::NoWall<double>{}, {observables::ProfileAxis::y, 4, 4, 0.5}, 16);
+}
+CapPipe capillary_pipeline(const Scene& s) {
+  return CapPipe(s, walls::CylinderWall<double>{4.0, 5.0, 5.0}, {observables::ProfileAxis::radial, 5, 5, 0.5}, 8);
+}
+}  // namespace
+
+// Without wall, gravity and thermostat every stage conserves the total linear momentum of
+// solvent (mass 1) + vertices (mass 10): the SRD collision with the vertices as members, the
+// bounce impulses (sum_k w_k = 1) and the membrane forces (translation invariant). Theory: 0
+// drift. Tolerance 1e-9 against a start of ~1e-12: the round-off of ~2600 momenta of O(1) per
+// step is ~1e-13, a random walk over 300 steps ~1e-11; a lost impulse is of order 1 per hit.
+TEST(CoupledPipeline, ConservesTotalMomentum) {
+  const Scene s = load_scene("", {}, kBulk);
+  ASSERT_TRUE(s.coupled());
+  EXPECT_EQ(s.membrane.substeps, 3);  // the coupled default at h = 0.025
+  auto p = bulk_pipeline(s);
+  const auto p0 = p.sample().momentum;
+  for (uint32_t step = 0; step < 300; ++step) p.advance(step);
+  const auto p1 = p.sample().momentum;
+  EXPECT_GT(p.counts().bounces, 100);  // the coupling acted
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(p1[d], p0[d], 1e-9) << "component " << d;
+}
+
+// Same seed -> same trajectory on Serial and OpenMP (this binary runs at 1 and 2 threads).
+class CoupledDeterminism : public ::testing::TestWithParam<std::string> {};
+TEST_P(CoupledDeterminism, SerialEqualsOpenMP) {
+  const Scene s = load_scene("", {"run.precision=" + GetParam()}, kCapillary);
+  auto serial = make_serial_pipeline(s);
+  auto parallel = make_pipeline(s);
+  for (uint32_t step = 0; step < 40; ++step) {
+    serial->advance(step);
+    parallel->advance(step);
+  }
+  const auto a = serial->positions_and_velocities(), b = parallel->positions_and_velocities();
+  ASSERT_EQ(a.size(), b.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+  EXPECT_EQ(differ, 0u) << "of " << a.size() << " coordinates";
+}
+INSTANTIATE_TEST_SUITE_P(Precisions, CoupledDeterminism, ::testing::Values("double", "float"));
+
+// The bounce-back keeps every particle on its side: the leak check finds nothing, the labels
+// agree with a fresh point-in-mesh test at the end, and as many particles are inside as at the
+// start (density 5 x V = 14: ~70). The membrane drifts with the flow.
+TEST(CoupledPipeline, NoLeakInCapillaryFlow) {
+  const Scene s = load_scene("", {}, kCapillary);
+  auto p = capillary_pipeline(s);
+  const auto census0 = p.label_census();
+  EXPECT_GT(census0[1], 40);
+  for (uint32_t step = 0; step < 400; ++step) p.advance(step);
+  EXPECT_GT(p.counts().bounces, 1000);
+  EXPECT_EQ(p.counts().leaks, 0);
+  EXPECT_EQ(p.label_mismatches(), 0);
+  EXPECT_EQ(p.label_census(), census0);
+}
+
+// The path of `mpcflow run`: run_scene, summary with the membrane, the outputs written.
+TEST(CoupledPipeline, CapillarySceneRuns) {
+  const Scene s = load_scene("", {"run.steps=60", "run.warmup=20", "run.sample_every=10", "run.blocks=2"}, kCapillary);
+  auto pipe = make_pipeline(s);
+  const RunResult r = run_scene(s, *pipe);
+  ASSERT_EQ(r.membranes.size(), 1u);
+  EXPECT_NEAR(r.membranes[0].area.value, 30.0, 0.05 * 30.0);
+  EXPECT_TRUE(std::isfinite(r.membranes[0].reduced_volume.value));
+  const std::string dir = ::testing::TempDir() + "coupled_scene_run";
+  std::filesystem::create_directories(dir);
+  pipe->write_outputs(dir);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/coupled_timeseries.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/membrane_000000080.vtp"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CoupledScene, KeysValidated) {
+  auto error_of = [](const std::vector<std::string>& o) {
+    try {
+      load_scene("", o, kCapillary);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of({"membrane.dt=0.01"}).find("membrane.dt"), std::string::npos);
+  EXPECT_NE(error_of({"membrane.initial_mesh=\"no/such.vtp\""}).find("'membrane.initial_mesh' = \"no/such.vtp\""),
+            std::string::npos);
+  EXPECT_NE(error_of({"membrane.count=0"}).find("membrane.count"), std::string::npos);
+  EXPECT_EQ(load_scene("", {"membrane.substeps=5"}, kCapillary).membrane.substeps, 5);
+  // a membrane (r = 1.79 from the axis) too wide for the capillary with one cell of clearance
+  EXPECT_NE(error_of({"wall.radius=2.4"}).find("'wall.radius' = 2.4"), std::string::npos);
+  EXPECT_EQ(error_of({"wall.radius=2.8"}), "");
+}
