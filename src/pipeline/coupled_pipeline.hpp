@@ -11,7 +11,7 @@
 //              their tetrahedron holds a solvent particle (flip_veto.hpp)
 //   finish     forces with the new bonds, closing half kick, stability check
 //   collision  SRD collision with the vertices as members of mass M_v (vertex_collision.hpp)
-//   leak check every run.sync_every steps: point-in-mesh against the labels, put back (leak_check.hpp);
+//   leak check every run.sync_every steps (default 10): point-in-mesh against the labels, put back (leak_check.hpp);
 //              vertices beyond the wall stop the run (no vertex-wall force: see docs/physics.md §7)
 //   reorder    every run.reorder_every steps, the labels permuted with the particles.
 #include <iomanip>
@@ -22,10 +22,9 @@
 #include "kernels/coupling/leak_check.hpp"
 #include "kernels/coupling/membrane_bounce_back.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
-#include "kernels/observables/cell_temperature.hpp"
-#include "kernels/observables/flow_profile.hpp"
 #include "src/io/checkpoint_views.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"
+#include "src/pipeline/solvent_sample.hpp"
 #include "src/state/solvent_state.hpp"
 
 namespace mpcflow {
@@ -49,6 +48,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
         reorder_every_(s.run.reorder_every),
         check_every_(s.run.sync_every > 0 ? s.run.sync_every : 1),
+        leak_every_(s.run.sync_every > 0 ? s.run.sync_every : 10),
         profile_geom_(profile),
         profile_bins_("mpcflow::profile_bins", n_bins),
         label_("coupling::label", int(s.n_particles())),
@@ -133,7 +133,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                                  coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
     });
     counts_.particle_steps += state_.size();
-    if (step % uint32_t(check_every_) == 0) stage(7, [&] { leak_check(); });
+    if (step % uint32_t(leak_every_) == 0) stage(7, [&] { leak_check(); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
@@ -155,19 +155,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   Sample sample() override {
     Sample out;
     stage(9, [&] {
-      const Exec exec;
-      const auto t = observables::cell_temperature(exec, state_.v, state_.cells);
-      Kokkos::deep_copy(profile_bins_, 0.0);
-      observables::flow_profile(exec, state_.x, state_.v, profile_geom_, profile_bins_);
-      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), profile_bins_);
-      out.temperature = t.temperature();
-      out.kinetic_energy = t.ekin;
-      out.mean_vz = t.pz / state_.size();
-      out.profile.resize(h.extent(0));
-      for (size_t k = 0; k < h.extent(0); ++k) out.profile[k] = {h(k, 0), h(k, 1)};
+      sample_solvent(state_, profile_geom_, profile_bins_, out);
       // total momentum: solvent (mass 1) + vertices (mass M_v), conserved without wall and gravity
       const auto mp = membrane_momentum();
-      out.momentum = {t.px + mp[0], t.py + mp[1], t.pz + mp[2]};
+      for (int d = 0; d < 3; ++d) out.momentum[d] += mp[d];
       const MembraneMesh mesh = ms_.to_mesh();
       const auto eb = dyn_->bending_energy(ms_);
       for (int m = 0; m < mesh.n_membranes(); ++m) out.membranes.push_back({analyse_membrane(mesh, m), eb[m]});
@@ -326,7 +317,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   solvent::CollisionParams<Real> collide_{};
   Vec3<Real> shift_{0, 0, 0};
   int reorder_every_;
-  int check_every_;
+  int check_every_;  // escapes and vertices beyond the wall: run.sync_every, else every step
+  int leak_every_;   // leak check: run.sync_every, else every 10 steps
   observables::ProfileGeometry<Real> profile_geom_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, mem> profile_bins_;
   View1<int, Exec> label_, label_spare_;

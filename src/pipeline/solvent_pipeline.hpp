@@ -4,13 +4,12 @@
 // particles, + thermostat) -> every n steps the reordering.
 // Wall type and thermostat are template parameters: a scene without them pays for neither.
 #include <Kokkos_Timer.hpp>
-#include "kernels/observables/cell_temperature.hpp"
-#include "kernels/observables/flow_profile.hpp"
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
 #include "src/io/checkpoint_views.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/pipeline/solvent_sample.hpp"
 #include "src/state/host_snapshot.hpp"
 #include "src/state/solvent_state.hpp"
 
@@ -61,19 +60,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
 
   Sample sample() override {
     Sample out;
-    stage(4, [&] {
-      const Exec exec;
-      const auto t = observables::cell_temperature(exec, state_.v, state_.cells);
-      Kokkos::deep_copy(profile_bins_, 0.0);
-      observables::flow_profile(exec, state_.x, state_.v, profile_geom_, profile_bins_);
-      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), profile_bins_);
-      out.temperature = t.temperature();
-      out.momentum = {t.px, t.py, t.pz};
-      out.kinetic_energy = t.ekin;
-      out.mean_vz = t.pz / state_.size();
-      out.profile.resize(h.extent(0));
-      for (size_t k = 0; k < h.extent(0); ++k) out.profile[k] = {h(k, 0), h(k, 1)};
-    });
+    stage(4, [&] { sample_solvent(state_, profile_geom_, profile_bins_, out); });
     return out;
   }
 
