@@ -149,6 +149,15 @@ TEST(CoupledScene, KeysValidated) {
             std::string::npos);
   EXPECT_NE(error_of({"membrane.count=0"}).find("membrane.count"), std::string::npos);
   EXPECT_EQ(load_scene("", {"membrane.substeps=5"}, kCapillary).membrane.substeps, 5);
+  // a start mesh from a .vtp: its vertex count replaces membrane.vertices, and the scene runs
+  const std::string vtp = ::testing::TempDir() + "coupled_start.vtp";
+  write_membrane_vtp(vtp, make_sphere_mesh(42, 1.5), std::vector<double>(42, 0.0));
+  const Scene f = load_scene("", {"membrane.initial_mesh=\"" + vtp + "\"", "membrane.vertices=162"}, kCapillary);
+  EXPECT_EQ(f.membrane.vertices, 42);
+  auto p = make_pipeline(f);
+  p->advance(0);
+  EXPECT_EQ(p->n_particles(), f.n_particles() + 42);
+  std::filesystem::remove(vtp);
   // a membrane (r = 1.79 from the axis) too wide for the capillary with one cell of clearance
   EXPECT_NE(error_of({"wall.radius=2.4"}).find("'wall.radius' = 2.4"), std::string::npos);
   EXPECT_EQ(error_of({"wall.radius=2.8"}), "");
