@@ -237,7 +237,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     return bad;
   }
 
- private:
+  // Stage helpers; public because nvcc's extended (device) lambdas need a public enclosing function.
   void leak_check() {
     const Exec exec;
     const auto tri = ms_.topo.triangles;
@@ -299,6 +299,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     return n > 0 ? sum / n : 0.0;
   }
 
+ private:
   // Fenced stage timing on every call (host backends: free; a device build would sample it as
   // SolventPipeline does).
   template <class F> void stage(int k, F&& f) {
