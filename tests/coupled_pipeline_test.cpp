@@ -9,6 +9,7 @@
 #include "src/io/run_output.hpp"
 #include "src/pipeline/coupled_pipeline.hpp"
 #include "src/pipeline/run.hpp"
+#include "tests/pipeline_determinism.hpp"
 
 using namespace mpcflow;
 
@@ -90,17 +91,7 @@ TEST(CoupledPipeline, ConservesTotalMomentum) {
 class CoupledDeterminism : public ::testing::TestWithParam<std::string> {};
 TEST_P(CoupledDeterminism, SerialEqualsOpenMP) {
   const Scene s = load_scene("", {"run.precision=" + GetParam()}, kCapillary);
-  auto serial = make_serial_pipeline(s);
-  auto parallel = make_pipeline(s);
-  for (uint32_t step = 0; step < 40; ++step) {
-    serial->advance(step);
-    parallel->advance(step);
-  }
-  const auto a = serial->positions_and_velocities(), b = parallel->positions_and_velocities();
-  ASSERT_EQ(a.size(), b.size());
-  size_t differ = 0;
-  for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
-  EXPECT_EQ(differ, 0u) << "of " << a.size() << " coordinates";
+  mpcflow::testing::expect_serial_equals_default(s, 40);
 }
 INSTANTIATE_TEST_SUITE_P(Precisions, CoupledDeterminism, ::testing::Values("double", "float"));
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/scene.hpp"
+#include "tests/pipeline_determinism.hpp"
 
 using namespace mpcflow;
 
@@ -33,17 +34,7 @@ class SolventStepDeterminism : public ::testing::TestWithParam<std::tuple<std::s
 TEST_P(SolventStepDeterminism, SerialEqualsOpenMP) {
   const auto [wall, precision] = GetParam();
   const Scene s = small_scene(wall, precision);
-  auto serial = make_serial_pipeline(s);
-  auto parallel = make_pipeline(s);
-  for (uint32_t step = 0; step < 40; ++step) {
-    serial->advance(step);
-    parallel->advance(step);
-  }
-  const auto a = serial->positions_and_velocities(), b = parallel->positions_and_velocities();
-  ASSERT_EQ(a.size(), b.size());
-  size_t differ = 0;
-  for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
-  EXPECT_EQ(differ, 0u) << "of " << a.size() << " coordinates";
+  mpcflow::testing::expect_serial_equals_default(s, 40);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllGeometries, SolventStepDeterminism,
