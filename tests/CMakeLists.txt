@@ -2,13 +2,13 @@ find_package(GTest REQUIRED)
 # One test binary holds every test file; new tests are picked up without editing this list.
 file(GLOB MPCFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The sanitizer build (preset sanitize, CI) compiles the tests of the program around the kernels:
-# scene validation and its fuzz test, checkpoints and exact restart, run loop, whole pipelines
+# scene validation and its fuzz test, checkpoints and exact restart, run loop, whole pipelines (solvent, membrane, coupled)
 # (which run every solvent and membrane kernel); the kernel-against-reference files, each a
 # heavy compile under the sanitizers, are left to the default build.
 if(MPCFLOW_SANITIZE)
   list(TRANSFORM MPCFLOW_TEST_SOURCES REPLACE ".*/" "")
   list(FILTER MPCFLOW_TEST_SOURCES INCLUDE REGEX
-       "^(main|scene_test|scene_fuzz_test|scene_warnings_test|checkpoint_test|resume_test|run_stability_test|solvent_pipeline_test|membrane_scene_test)\\.cpp$")
+       "^(main|scene_test|scene_fuzz_test|scene_warnings_test|checkpoint_test|resume_test|run_stability_test|solvent_pipeline_test|membrane_scene_test|coupled_pipeline_test)\\.cpp$")
   list(TRANSFORM MPCFLOW_TEST_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 endif()
 add_executable(mpcflow-tests ${MPCFLOW_TEST_SOURCES})
