@@ -145,7 +145,6 @@ TYPED_TEST(VertexCollision, ConservesMomentumAndEnergy) {
 TYPED_TEST(VertexCollision, EquipartitionWithThermostat) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  if (!std::is_same<Real, double>::value) GTEST_SKIP() << "double only";
   const auto box = slit_box<Real>();
   auto p = random_particles<Real>(10000, box, reference::WallSpec<Real>{}, 12u, 1.0);
   auto vert = random_vertices<Real>(500, box, reference::WallSpec<Real>{}, 14u);

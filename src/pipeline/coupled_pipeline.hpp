@@ -24,6 +24,7 @@
 #include "kernels/coupling/vertex_collision.hpp"
 #include "src/io/checkpoint_views.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"
+#include "src/pipeline/stage_timer.hpp"
 #include "src/pipeline/solvent_sample.hpp"
 #include "src/state/solvent_state.hpp"
 
@@ -53,8 +54,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         profile_bins_("mpcflow::profile_bins", n_bins),
         label_("coupling::label", int(s.n_particles())),
         label_spare_("coupling::label2", int(s.n_particles())),
-        times_{{"membrane_md"}, {"stream_bounce_count"}, {"cell_sort"}, {"bounce_impulses"}, {"flip_sweep"},
-               {"membrane_finish"}, {"collision"}, {"leak_check"}, {"reorder"}, {"observables"}} {
+        stage_({"membrane_md", "stream_bounce_count", "cell_sort", "bounce_impulses", "flip_sweep", "membrane_finish",
+                "collision", "leak_check", "reorder", "observables"},
+               s.run.sync_every > 0 ? s.run.sync_every : default_sync_every<Exec>()) {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
     const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
     collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,
@@ -93,7 +95,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       network_pending_ = false;
     }
     try {
-      stage(0, [&] {
+      stage_(0, [&] {
         dyn_->begin_step(ms_);
         dyn_->run_substeps(ms_);
       });
@@ -101,13 +103,13 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       bounce_.m.tri = tri;
       bounce_.m.x0 = ms_.x0;
       bounce_.m.x1 = ms_.x;
-      stage(1, [&] {
+      stage_(1, [&] {
         coupling::bin_triangles(exec, bounce_.m.bins, tri, ms_.x0, ms_.x, grid_, coupling::box_of(grid_));
         coupling::stream_bounce_back_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
                                                state_.cells);
       });
-      stage(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
-      stage(3, [&] {
+      stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
+      stage_(3, [&] {
         int n_hits = 0;
         Kokkos::deep_copy(n_hits, Kokkos::subview(bounce_.hits.stats, 0));
         counts_.bounces += n_hits;
@@ -118,23 +120,23 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                  std::to_string(bounce_.hits.capacity()) + " (solvent too fast near the membrane?)");
       });
       if (dyn_->flip_due())
-        stage(4, [&] {
+        stage_(4, [&] {
           const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
           dyn_->flip_sweep(ms_, veto);
         });
-      stage(5, [&] { dyn_->finish_step(ms_); });
+      stage_(5, [&] { dyn_->finish_step(ms_); });
     } catch (const MembraneInstabilityError& e) {
       throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
     }
     collide_.step = step;
-    stage(6, [&] {
+    stage_(6, [&] {
       coupling::build_vertex_cell_list(exec, ms_.x, shift_, grid_, vertex_cells_);
       solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
                                                  coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
     });
     counts_.particle_steps += state_.size();
-    if (step % uint32_t(leak_every_) == 0) stage(7, [&] { leak_check(); });
-    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage(8, [&] { reorder(exec); });
+    if (step % uint32_t(leak_every_) == 0) stage_(7, [&] { leak_check(); });
+    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
   }
@@ -154,7 +156,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
 
   Sample sample() override {
     Sample out;
-    stage(9, [&] {
+    stage_(9, [&] {
       sample_solvent(state_, profile_geom_, profile_bins_, out);
       // total momentum: solvent (mass 1) + vertices (mass M_v), conserved without wall and gravity
       const auto mp = membrane_momentum();
@@ -206,7 +208,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
   int n_particles() const override { return state_.size() + ms_.n_vertices(); }
-  const std::vector<StageTime>& stage_times() const override { return times_; }
+  const std::vector<StageTime>& stage_times() const override { return stage_.times(); }
   // Solvent x, v then vertex x, v.
   std::vector<double> positions_and_velocities() const override {
     auto a = host_snapshot(state_.x, state_.v);
@@ -302,13 +304,6 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
  private:
   // Fenced stage timing on every call (host backends: free; a device build would sample it as
   // SolventPipeline does).
-  template <class F> void stage(int k, F&& f) {
-    Kokkos::Timer t;
-    f();
-    Kokkos::fence();
-    times_[k].seconds += t.seconds();
-    ++times_[k].calls;
-  }
 
   MembraneSection section_;
   Wall wall_;
@@ -323,7 +318,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   observables::ProfileGeometry<Real> profile_geom_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, mem> profile_bins_;
   View1<int, Exec> label_, label_spare_;
-  std::vector<StageTime> times_;
+  StageTimer stage_;
   Kokkos::View<int, mem> escaped_{"mpcflow::escaped"};
   MembraneModel model_;
   MembraneState<Real, Exec> ms_;

@@ -3,12 +3,12 @@
 // sort's count pass -> scan and scatter of the counting sort -> SRD collision (+ virtual
 // particles, + thermostat) -> every n steps the reordering.
 // Wall type and thermostat are template parameters: a scene without them pays for neither.
-#include <Kokkos_Timer.hpp>
 #include "kernels/solvent/cell_list.hpp"
 #include "kernels/solvent/srd_collision.hpp"
 #include "kernels/solvent/stream.hpp"
 #include "src/io/checkpoint_views.hpp"
 #include "src/pipeline/pipeline.hpp"
+#include "src/pipeline/stage_timer.hpp"
 #include "src/pipeline/solvent_sample.hpp"
 #include "src/state/host_snapshot.hpp"
 #include "src/state/solvent_state.hpp"
@@ -22,11 +22,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
         state_(int(s.n_particles()), grid_.n_cells()),
         stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
         reorder_every_(s.run.reorder_every),
-        check_every_(s.run.sync_every > 0 ? s.run.sync_every : default_sync_every),
+        check_every_(s.run.sync_every > 0 ? s.run.sync_every : default_sync_every<Exec>()),
         profile_geom_(profile),
         profile_bins_("mpcflow::profile_bins", n_bins),
-        times_{{"stream_count"}, {"cell_sort"}, {"collision"}, {"reorder"}, {"observables"}},
-        timed_seconds_(times_.size(), 0.0) {
+        stage_({"stream_count", "cell_sort", "collision", "reorder", "observables"}, check_every_) {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
     const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
     collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,
@@ -39,12 +38,12 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   void advance(uint32_t step) override {
     const Exec exec;
     shift_ = solvent::grid_shift<Real>(collide_.seed, step, grid_.a);
-    stage(0, [&] { solvent::stream_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, shift_, grid_, state_.cells); });
-    stage(1, [&] { solvent::finish_cell_list(exec, state_.cells); });
+    stage_(0, [&] { solvent::stream_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, shift_, grid_, state_.cells); });
+    stage_(1, [&] { solvent::finish_cell_list(exec, state_.cells); });
     collide_.step = step;
-    stage(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
+    stage_(2, [&] { solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0)
-      stage(3, [&] { state_.reorder(exec); });
+      stage_(3, [&] { state_.reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
   }
 
@@ -60,7 +59,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
 
   Sample sample() override {
     Sample out;
-    stage(4, [&] { sample_solvent(state_, profile_geom_, profile_bins_, out); });
+    stage_(4, [&] { sample_solvent(state_, profile_geom_, profile_bins_, out); });
     return out;
   }
 
@@ -74,28 +73,13 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   }
 
   int n_particles() const override { return state_.size(); }
-  const std::vector<StageTime>& stage_times() const override { return times_; }
+  const std::vector<StageTime>& stage_times() const override { return stage_.times(); }
   std::vector<double> positions_and_velocities() const override { return host_snapshot(state_.x, state_.v); }
 
  private:
-  // Stage timing needs a fence after the stage, the escape check a copy from device memory. Both
-  // are free on host backends (an OpenMP region ends joined), so by default they happen every
-  // step there; on a device they would serialise the launches, so there every stage is timed on
-  // every 16th call (its total scaled by calls / timed calls) and the escapes are checked every
-  // 16 steps and by the run loop at the end. `run.sync_every` overrides the interval.
-  static constexpr int default_sync_every =
-      Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible ? 1 : 16;
-
-  template <class F> void stage(int k, F&& f) {
-    StageTime& st = times_[k];
-    if (st.calls++ % check_every_ != 0) { f(); return; }
-    Kokkos::fence();  // on a device, earlier untimed launches may still be queued
-    Kokkos::Timer t;
-    f();
-    Kokkos::fence();
-    timed_seconds_[k] += t.seconds();
-    st.seconds = timed_seconds_[k] * double(st.calls) / double((st.calls + check_every_ - 1) / check_every_);
-  }
+  // check_every_: the escape check is a copy from device memory, free on host backends, so by
+  // default every step there, every 16 steps on a device (and by the run loop at the end);
+  // stage timing is sampled at the same interval (stage_timer.hpp).
 
   Wall wall_;
   Grid<Real> grid_;
@@ -107,8 +91,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
   int check_every_;  // run.sync_every
   observables::ProfileGeometry<Real> profile_geom_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, typename Exec::memory_space> profile_bins_;
-  std::vector<StageTime> times_;
-  std::vector<double> timed_seconds_;  // measured time of the timed calls, per stage
+  StageTimer stage_;
   Kokkos::View<int, typename Exec::memory_space> escaped_{"mpcflow::escaped"};
   int64_t last_checked_ = 0;
 };
