@@ -65,3 +65,28 @@ TEST(CapillaryFlow, FlowFieldMap) {
   EXPECT_EQ(m.v_z[0], 0);
   EXPECT_THROW(flow_field_map(sums, 3, 3, 0.5, 2.0, 6.0, 10.0, 0.1), std::invalid_argument);
 }
+
+// Extremes of a map: the fastest bin anywhere; the densest bin among those at the membrane (the
+// bins holding vertices and their neighbours, across the periodic zeta boundary), not the denser
+// bin away from it.
+TEST(CapillaryFlow, FieldExtremes) {
+  const int n_r = 4, n_z = 5;
+  const double dr = 1.0, dz = 1.0, lz = 5.0, rho0 = 2.0, kT = 1.0, cs = 2.0;
+  auto vol = [&](int ir) { return M_PI * dr * dr * (2 * ir + 1) * dz; };
+  std::vector<std::array<double, 3>> sums(n_r * n_z), membrane(n_r * n_z, {0.0, 0.0, 0.0});
+  for (int iz = 0; iz < n_z; ++iz)
+    for (int ir = 0; ir < n_r; ++ir) sums[iz * n_r + ir] = {rho0 * vol(ir), 0.0, 0.0};  // one sample at rho0, at rest
+  membrane[0 * n_r + 1] = {3.0, 0.0, 0.0};         // vertices in (ir 1, iz 0)
+  sums[4 * n_r + 2][0] = 1.5 * rho0 * vol(2);      // (2, 4): next to them across zeta = -lz/2
+  sums[2 * n_r + 3][0] = 3.0 * rho0 * vol(3);      // (3, 2): denser, but two bins away
+  sums[2 * n_r + 0] = {100.0, 30.0, -40.0};        // (0, 2): |v| = 0.5
+  const FieldExtremes x = field_extremes(flow_field_map(sums, n_r, n_z, dr, dz, lz, 1.0, 0.0), membrane, rho0, kT, cs);
+  EXPECT_NEAR(x.max_mach, 0.5 / cs, 1e-14);
+  EXPECT_DOUBLE_EQ(x.mach_at[0], 0.5);
+  EXPECT_DOUBLE_EQ(x.mach_at[1], 2.5 - 2.5);
+  EXPECT_NEAR(x.mach_noise, std::sqrt(2 * kT / 100.0) / cs, 1e-14);
+  EXPECT_NEAR(x.density_excess, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(x.excess_at[0], 2.5);
+  EXPECT_DOUBLE_EQ(x.excess_at[1], 4.5 - 2.5);
+  EXPECT_NEAR(x.excess_noise, 1.5 / std::sqrt(1.5 * rho0 * vol(2)), 1e-12);
+}

@@ -10,6 +10,7 @@
 #include "src/pipeline/coupled_pipeline.hpp"
 #include "src/pipeline/run.hpp"
 #include "tests/pipeline_determinism.hpp"
+#include "tests/tiny_scenes.hpp"
 
 using namespace mpcflow;
 
@@ -35,28 +36,8 @@ initial_shape = "sphere"
 volume_ramp_steps = 0
 flip_every = 1
 )";
-// The same vesicle, smaller (R ~ 1.5), in a capillary R = 4 with flow.
-const char* kCapillary = R"(
-[run]
-seed = 11
-reorder_every = 7
-[box]
-lx = 10
-ly = 10
-lz = 10
-[solvent]
-density = 5
-gravity = 0.02
-[wall]
-type = "cylinder"
-radius = 4
-[membrane]
-vertices = 42
-area = 30
-volume = 14
-volume_ramp_steps = 0
-flip_every = 1
-)";
+// The same vesicle, smaller (R ~ 1.5), in a capillary R = 4 with flow (tests/tiny_scenes.hpp).
+const std::string kCapillary = std::string("[run]\nseed = 11\nreorder_every = 7\n") + test::tiny_coupled;
 
 using Exec = Kokkos::DefaultExecutionSpace;
 using BulkPipe = CoupledPipeline<double, Exec, walls::NoWall<double>, false>;

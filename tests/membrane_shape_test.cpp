@@ -32,6 +32,28 @@ MembraneMesh stomatocyte() {
     if (p[2] > 2.5) p[2] = 2.5 - 2.5 * (p[2] - 2.5);
   return m;
 }
+// A bullet with a rear dimple: the lower half of the sphere z = -sqrt(R^2 - rho^2) lifted by
+// D (1 - rho^2/R^2)^2, so the rear pole ends at D - R and the rim stays at z = 0. D = 3.5:
+// lmax ~ 7.7, ldmp ~ 1.2 (0.15 lmax), lmax / (2 rmax) ~ 0.77 (a parachute); D = 9: the pole
+// reaches z = 4, a dimple of ~0.85 lmax (a stomatocyte's cup).
+MembraneMesh dimpled_bullet(double depth) {
+  MembraneMesh m = sphere();
+  for (auto& p : m.x)
+    if (p[2] < 0) {
+      const double u2 = std::min(1.0, (p[0] * p[0] + p[1] * p[1]) / 25.0);
+      p[2] += depth * (1 - u2) * (1 - u2);
+    }
+  return m;
+}
+// Rotated by `deg` degrees about the x axis, then moved by (dx, dy, dz).
+MembraneMesh moved(MembraneMesh m, double deg, double dx, double dy, double dz = 0) {
+  const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+  for (auto& p : m.x) {
+    const double y = c * p[1] - s * p[2], z = s * p[1] + c * p[2];
+    p = {p[0] + dx, y + dy, z + dz};
+  }
+  return m;
+}
 MembraneMesh stretched(double sz) {
   MembraneMesh m = sphere();
   for (auto& p : m.x) p[2] *= sz;
@@ -144,6 +166,44 @@ TEST(MembraneShape, ProfileAlongAGivenAxis) {
   const AxialProfile q = axial_profile(stretched(2.0), 0, {1, 0, 0});
   EXPECT_NEAR(q.length, 10.0, 0.05);
   EXPECT_NEAR(q.r_max, 10.0, 0.1);
+}
+
+// Flow classes along the capillary axis z (criteria in docs/physics.md §8) on shapes whose class
+// is known by construction, in a capillary of radius 8 about (cx, cy) = (1, -2), flow along +z.
+TEST(MembraneShape, FlowClassesAlongTheCapillary) {
+  const CapillaryAxis cap{1.0, -2.0, 8.0, 1};
+  auto flow = [&](const MembraneMesh& m) { return flow_shape(m, 0, analyse_membrane(m, 0), cap); };
+  const FlowShape para = flow(moved(dimpled_bullet(3.5), 0, 1, -2, 30));
+  EXPECT_EQ(para.flow_class, "parachute");
+  EXPECT_TRUE(para.axisymmetric);
+  EXPECT_LT(para.azimuthal_spread, 0.05);  // the mesh's own asymmetry, a vertex spacing over lmax
+  EXPECT_NEAR(para.rmax, 5.0, 0.05);
+  EXPECT_NEAR(para.lmax, 7.66, 0.1);       // 5 + 2.66: the rear rim's lowest point at rho ~ 3.6
+  EXPECT_NEAR(para.ldmp, 1.16, 0.1);       // rear pole at -1.5
+  EXPECT_LT(para.profile.dimple_front, 0.05);
+  EXPECT_GT(para.profile.h_front, 0);
+  EXPECT_LT(para.profile.h_rear, 0);       // concave rear
+  // the same cell flowing the other way: its dimple is at the front, nothing is a parachute
+  EXPECT_NE(flow_shape(moved(dimpled_bullet(3.5), 0, 1, -2), 0, analyse_membrane(dimpled_bullet(3.5), 0),
+                       {1.0, -2.0, 8.0, -1}).flow_class, "parachute");
+  // tilted by 20 degrees on the axis, or moved off it by 0.3 Rcap: a slipper
+  const FlowShape tilted = flow(moved(dimpled_bullet(3.5), 20, 1, -2));
+  EXPECT_FALSE(tilted.axisymmetric);
+  EXPECT_EQ(tilted.flow_class, "slipper");
+  const FlowShape off = flow(moved(dimpled_bullet(3.5), 0, 1, -2 + 2.4));
+  EXPECT_NEAR(off.offset, 2.4, 0.05);
+  EXPECT_EQ(off.flow_class, "slipper");
+  // a cup deeper than half its length; the folded-cap stomatocyte across the axis
+  EXPECT_EQ(flow(moved(dimpled_bullet(9.0), 0, 1, -2)).flow_class, "stomatocyte");
+  EXPECT_EQ(flow(moved(stomatocyte(), 90, 1, -2)).flow_class, "stomatocyte");
+  // the discocyte coaxial and tilted by 30 degrees off the axis; the 2:1 prolate along z
+  EXPECT_EQ(flow(moved(discocyte(), 0, 1, -2)).flow_class, "discocyte");
+  EXPECT_EQ(flow(moved(discocyte(), 30, 1, -1)).flow_class, "discocyte");
+  const FlowShape pro = flow(moved(stretched(2.0), 0, 1, -2));
+  EXPECT_EQ(pro.flow_class, "prolate");
+  EXPECT_NEAR(pro.lmax, 20.0, 0.1);
+  // across the flow it is no longer prolate along z, and not axisymmetric: a slipper
+  EXPECT_EQ(flow(moved(stretched(2.0), 90, 1, -2)).flow_class, "slipper");
 }
 
 TEST(MembraneVtp, WritesParaViewPolyData) {

@@ -20,6 +20,11 @@ const std::vector<std::string> solvent_run = {"run.seed=5", "run.warmup=12", "ru
 // warm-up 6 + 16 steps, the volume ramp over 10 steps, flips every step, snapshots every 5
 const std::vector<std::string> membrane_run = {"run.seed=9", "run.warmup=6", "run.steps=16", "run.sample_every=2",
                                                "run.blocks=2", "membrane.snapshot_every=5"};
+// warm-up 6 + 24 steps in 2 blocks, a sample every 3, snapshots every 5, leak checks every 4,
+// reordering every 7
+const std::vector<std::string> coupled_run = {"run.seed=13", "run.warmup=6", "run.steps=24", "run.sample_every=3",
+                                              "run.blocks=2", "run.sync_every=4", "run.reorder_every=7",
+                                              "membrane.snapshot_every=5"};
 Scene scene(const char* text, std::vector<std::string> sets, const std::vector<std::string>& more = {}) {
   sets.insert(sets.end(), more.begin(), more.end());
   return load_scene("", sets, text);
@@ -119,4 +124,16 @@ TEST(Resume, MembraneIsBitIdentical) { check_resume(scene(test::tiny_vesicle, me
 // RBC: the network is frozen at step 8; stops before and after
 TEST(Resume, RbcNetworkIsBitIdentical) {
   check_resume(scene(test::tiny_vesicle, membrane_run, {"membrane.model=\"rbc\"", "membrane.network_step=8"}), {4, 12});
+}
+// solvent + vesicle in the capillary: stops in the warm-up, after a snapshot, on a sample step,
+// in the last block; coupled_timeseries.csv, the snapshots, the flow field and summary.json's
+// capillary, leaks and membrane objects included
+TEST(Resume, CoupledIsBitIdentical) {
+  const Scene s = scene(test::tiny_coupled, coupled_run);
+  const auto whole = uninterrupted(s, make_pipeline);
+  for (const char* f : {"coupled_timeseries.csv", "flow_field.vti", "flow_field.csv", "membrane_000000010.vtp",
+                        "membrane_000000030.vtp"})
+    EXPECT_TRUE(whole.count(f)) << f;
+  EXPECT_NE(whole.at("summary.json").find("\"capillary\""), std::string::npos);
+  check_resume(s, {3, 10, 15, 25});
 }

@@ -29,6 +29,7 @@ CapillaryFlow capillary_flow(const std::vector<double>& vves, const std::vector<
   out.vves = block_average(vves, n_blocks);
   out.vsol = block_average(vsol, n_blocks);
   out.v0 = {g.v0, 0.0};
+  out.ht = g.ht;
   out.ht_over_hd = {out.vm.value / out.vves.value, mean_and_error(ratio_b).error};
   out.dp_over_vm = {dp_over_vm(out.vm.value), mean_and_error(dp_b).error};
   const double t = capillary_tau(g.eta0, g.rcap, g.kT) / g.rcap;

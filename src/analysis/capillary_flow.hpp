@@ -25,6 +25,7 @@ struct CapillaryGeometry {
 };
 struct CapillaryFlow {
   Estimate vm, vves, vsol, v0, ht_over_hd, dp_over_vm, vm_tau_over_rcap;
+  double ht = 0;  // the geometry's tube hematocrit
 };
 // Block averages (n_blocks) of the per-sample series vves[k], vsol[k]; the ratios are taken
 // per block, so their errors include the correlation of numerator and denominator.

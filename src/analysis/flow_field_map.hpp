@@ -11,8 +11,24 @@ struct FlowFieldMap {
   int n_r = 0, n_z = 0;
   double dr = 0, dz = 0, lz = 0;  // zeta runs over [-lz/2, -lz/2 + n_z dz)
   std::vector<double> density, v_r, v_z;  // row iz * n_r + ir; velocities 0 in empty bins
+  std::vector<double> count;                 // particles binned, summed over the samples
 };
 // sums[k] = {count, sum v_r, sum v_z} accumulated over n_samples samples.
 FlowFieldMap flow_field_map(const std::vector<std::array<double, 3>>& sums, int n_r, int n_z, double dr, double dz,
                             double lz, double n_samples, double v_frame);
+
+// Read off a map taken in the lab frame (v_frame = 0): the largest Mach number |(v_r, v_z)| / cs
+// of a bin holding solvent, and the largest density excess rho / rho0 - 1 over the bins at the
+// membrane: those where `membrane` (per-bin sums, count first, as for the map) holds vertices,
+// and their eight neighbours in (r, zeta), zeta periodic. Each with its bin centre (r, zeta) and
+// the noise floor of that bin from uncorrelated samples: sqrt(2 kT / count) / cs for the Mach
+// number (two velocity components of variance kT / count each), (rho / rho0) / sqrt(count) for
+// the density (Poisson); correlated samples make the real noise larger.
+struct FieldExtremes {
+  double max_mach = 0, density_excess = 0;
+  std::array<double, 2> mach_at{0, 0}, excess_at{0, 0};
+  double mach_noise = 0, excess_noise = 0;
+};
+FieldExtremes field_extremes(const FlowFieldMap& lab, const std::vector<std::array<double, 3>>& membrane, double rho0,
+                             double kT, double cs);
 }  // namespace mpcflow::analysis

@@ -39,6 +39,16 @@ std::vector<std::array<double, 3>> l_over_sigma(const MembraneMesh& m, int t0, i
   return out;
 }
 
+// sum over the vertices of (x - c)(x - c)^T / n
+Eigen::Matrix3d gyration_tensor(const MembraneMesh& m, int v0, int v1, const V3& c) {
+  Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+  for (int i = v0; i < v1; ++i) {
+    const V3 d = pos(m, i) - c;
+    g += d * d.transpose();
+  }
+  return g / double(v1 - v0);
+}
+
 // The line c + s u, s real, against each triangle (2D point-in-triangle in the plane normal to
 // u, height by barycentric interpolation). A line through an edge or a vertex hits every
 // triangle sharing it at the same height: such hits (within 1e-9 of the length) count once.
@@ -130,15 +140,27 @@ std::vector<double> triangle_areas(const MembraneMesh& mesh) {
   return a;
 }
 
-std::vector<double> mean_curvature(const MembraneMesh& mesh, const std::vector<std::array<double, 3>>& l_over_sigma) {
+MeshNormals outward_normals(const MembraneMesh& mesh) {
   std::vector<V3> normal(mesh.x.size(), V3::Zero());
+  MeshNormals out;
   for (const auto& t : mesh.triangles) {
     const V3 n = (pos(mesh, t[1]) - pos(mesh, t[0])).cross(pos(mesh, t[2]) - pos(mesh, t[0]));
     for (int k = 0; k < 3; ++k) normal[t[k]] += n;
+    const V3 u = n.normalized();
+    out.triangle.push_back({u[0], u[1], u[2]});
   }
+  for (const V3& n : normal) {
+    const V3 u = n.normalized();
+    out.vertex.push_back({u[0], u[1], u[2]});
+  }
+  return out;
+}
+
+std::vector<double> mean_curvature(const MembraneMesh& mesh, const std::vector<std::array<double, 3>>& l_over_sigma) {
+  const auto n = outward_normals(mesh).vertex;
   std::vector<double> h(mesh.x.size());
   for (size_t i = 0; i < h.size(); ++i)
-    h[i] = 0.5 * V3(l_over_sigma[i][0], l_over_sigma[i][1], l_over_sigma[i][2]).dot(normal[i].normalized());
+    h[i] = 0.5 * V3(l_over_sigma[i][0], l_over_sigma[i][1], l_over_sigma[i][2]).dot(V3(n[i][0], n[i][1], n[i][2]));
   return h;
 }
 
@@ -159,13 +181,7 @@ MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
   }
   const double r0 = std::sqrt(s.area / (4 * M_PI));
   s.reduced_volume = s.volume / (4.0 * M_PI / 3.0 * r0 * r0 * r0);
-  Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
-  for (int i = v0; i < v1; ++i) {
-    const V3 d = pos(mesh, i) - com;
-    g += d * d.transpose();
-  }
-  g /= double(v1 - v0);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(g);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(gyration_tensor(mesh, v0, v1, com));
   const V3 lam = eig.eigenvalues();
   for (int k = 0; k < 3; ++k) s.gyration[k] = lam[k];
   const double rg2 = lam.sum();
@@ -180,5 +196,82 @@ MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
   }
   s.shape_class = classify(s);
   return s;
+}
+
+namespace {
+// Flow classes (docs/physics.md §8), in order; l = lmax, the z extent.
+//   stomatocyte: >= 4 crossings along z, a dimple along z of at least l / 2 at either end (the
+//     paper's parachutes have ldmp / lmax < 0.5), or an invagination seen along a principal
+//     axis (max_crossings >= 4);
+//   parachute: axisymmetric about z, convex front (front dimple < 0.05 l), concave rear
+//     (ldmp >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
+//     coaxial discocyte ~0.3);
+//   prolate: the long axis is the unique one, within 20 degrees of z, both ends convex;
+//   discocyte: biconcave along its own short axis (the rest-shape class), in any orientation
+//     (the paper's discoids in slow flow are not axisymmetric);
+//   slipper: any other shape that is not axisymmetric about z;
+//   otherwise the rest-shape class (oblate, sphere, irregular).
+// Axisymmetric about z: centroid within 0.15 Rcap of the capillary axis, and the azimuthal
+// spread below 0.15 (a bowl tilted by theta has a rim spread ~ 2 rmax sin(theta) / lmax: 0.15
+// at ~7 degrees for the parachute of the tests).
+constexpr double kDimple = 0.05, kDeepDimple = 0.5, kParachuteAspect = 0.6, kProlateTilt = 20.0;
+constexpr double kOffset = 0.15, kSpread = 0.15;
+constexpr int kSectors = 8;
+
+std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, double prolate_cos) {
+  const AxialProfile& p = f.profile;
+  const double l = p.length;
+  if (p.crossings.size() >= 4 || std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l || rest.max_crossings >= 4)
+    return "stomatocyte";
+  if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp >= kDimple * l && f.lmax >= kParachuteAspect * 2 * f.rmax)
+    return "parachute";
+  if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
+      p.dimple_rear < kDimple * l)
+    return "prolate";
+  if (rest.shape_class == "discocyte") return "discocyte";
+  if (!f.axisymmetric) return "slipper";
+  return rest.shape_class;
+}
+
+// In kSectors azimuthal sectors about the z line through c: the ranges over the sectors of the
+// lowest z, the highest z (over length) and the largest distance from the line (over its maximum).
+double azimuthal_spread(const MembraneMesh& m, int v0, int v1, const V3& c, double length) {
+  std::array<double, kSectors> lo, hi, far;
+  lo.fill(1e300); hi.fill(-1e300); far.fill(-1);
+  double far_max = 0;
+  for (int i = v0; i < v1; ++i) {
+    const V3 d = pos(m, i) - c;
+    const double phi = std::atan2(d[1], d[0]), rho = std::hypot(d[0], d[1]);
+    const int k = std::min(kSectors - 1, int((phi + M_PI) / (2 * M_PI) * kSectors));
+    lo[k] = std::min(lo[k], d[2]);
+    hi[k] = std::max(hi[k], d[2]);
+    far[k] = std::max(far[k], rho);
+    far_max = std::max(far_max, rho);
+  }
+  double spread = 0;
+  for (const auto* a : {&lo, &hi, &far}) {
+    double mn = 1e300, mx = -1e300;
+    for (int k = 0; k < kSectors; ++k)
+      if (far[k] >= 0) { mn = std::min(mn, (*a)[k]); mx = std::max(mx, (*a)[k]); }
+    spread = std::max(spread, (mx - mn) / (a == &far ? far_max : length));
+  }
+  return spread;
+}
+}  // namespace
+
+FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape& rest, const CapillaryAxis& cap) {
+  FlowShape f;
+  const int v0 = mesh.vertex_offset[membrane], v1 = mesh.vertex_offset[membrane + 1];
+  const V3 com = centroid(mesh, v0, v1);
+  f.profile = profile_along(mesh, membrane, V3(0, 0, cap.direction >= 0 ? 1.0 : -1.0));
+  f.lmax = f.profile.length;
+  for (int i = v0; i < v1; ++i) f.rmax = std::max(f.rmax, std::hypot(mesh.x[i][0] - cap.cx, mesh.x[i][1] - cap.cy));
+  f.ldmp = f.profile.dimple_rear;
+  f.offset = std::hypot(com[0] - cap.cx, com[1] - cap.cy);
+  f.azimuthal_spread = azimuthal_spread(mesh, v0, v1, com, f.lmax);
+  f.axisymmetric = f.offset < kOffset * cap.radius && f.azimuthal_spread < kSpread;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(gyration_tensor(mesh, v0, v1, com));
+  f.flow_class = classify_in_flow(f, rest, std::fabs(eig.eigenvectors()(2, 2)));
+  return f;
 }
 }  // namespace mpcflow

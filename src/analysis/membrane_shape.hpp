@@ -36,11 +36,39 @@ struct MembraneShape {
 };
 
 MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane);
+
+// The capillary: axis (cx, cy) along z, radius, and the flow direction (+1: along +z).
+struct CapillaryAxis {
+  double cx = 0, cy = 0, radius = 1;
+  int direction = 1;
+};
+// A membrane in the capillary seen along the flow (the paper's Fig. 4 lengths, its flow classes).
+struct FlowShape {
+  AxialProfile profile;  // along the flow direction through the centroid: front = downstream end
+  double lmax = 0;       // extent along z
+  double rmax = 0;       // largest distance of a vertex from the capillary axis
+  double ldmp = 0;       // rear dimple depth (profile.dimple_rear)
+  double offset = 0;     // distance of the centroid from the capillary axis
+  // about the z line through the centroid, in 8 azimuthal sectors: the largest of the ranges over
+  // the sectors of the lowest and the highest z (over lmax) and of the largest distance from the
+  // line (over its maximum); ~0 for a shape symmetric about that line
+  double azimuthal_spread = 0;
+  bool axisymmetric = false;  // about z, by the thresholds of docs/physics.md §8
+  std::string flow_class;     // discocyte, slipper, parachute, prolate, stomatocyte, else rest.shape_class
+};
+// `rest`: analyse_membrane of the same membrane (its rest-shape class and principal axes).
+FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape& rest, const CapillaryAxis& axis);
 // The profile of one membrane along a unit axis (e.g. the capillary axis for the flow classes).
 AxialProfile axial_profile(const MembraneMesh& mesh, int membrane, const std::array<double, 3>& axis);
 // Area of each triangle and signed mean curvature H_i = (L_i / sigma_i) . n_i / 2 per vertex
 // from the Gompper–Kroll vectors L_i / sigma_i (n_i: area-weighted vertex normal; H = 1/R > 0
 // on a sphere).
 std::vector<double> triangle_areas(const MembraneMesh& mesh);
+// Outward unit normals (triangles counter-clockwise seen from outside) per triangle and per vertex
+// (area-weighted mean of its triangles').
+struct MeshNormals {
+  std::vector<std::array<double, 3>> vertex, triangle;
+};
+MeshNormals outward_normals(const MembraneMesh& mesh);
 std::vector<double> mean_curvature(const MembraneMesh& mesh, const std::vector<std::array<double, 3>>& l_over_sigma);
 }  // namespace mpcflow

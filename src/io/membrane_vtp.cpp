@@ -23,15 +23,22 @@ void write_membrane_vtp(const std::string& path, const MembraneMesh& mesh, const
     for (const auto& t : mesh.triangles) os << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
     os << "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
     for (size_t t = 0; t < nt; ++t) os << 3 * (t + 1) << '\n';
-    os << "</DataArray>\n</Polys>\n<PointData Scalars=\"mean_curvature\">\n"
+    os << "</DataArray>\n</Polys>\n<PointData Scalars=\"mean_curvature\" Normals=\"Normals\">\n"
        << "<DataArray type=\"Float64\" Name=\"mean_curvature\" format=\"ascii\">\n";
     for (double h : mean_curvature) os << h << '\n';
     os << "</DataArray>\n<DataArray type=\"Int32\" Name=\"membrane_id\" format=\"ascii\">\n";
     for (int m = 0; m < mesh.n_membranes(); ++m)
       for (int i = mesh.vertex_offset[m]; i < mesh.vertex_offset[m + 1]; ++i) os << m << '\n';
-    os << "</DataArray>\n</PointData>\n<CellData Scalars=\"area\">\n"
+    // outward unit normals (the triangles are counter-clockwise seen from outside): ParaView
+    // shades and culls by them, so the inside and the outside faces are told apart
+    const auto n = outward_normals(mesh);
+    os << "</DataArray>\n<DataArray type=\"Float64\" Name=\"Normals\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const auto& v : n.vertex) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+    os << "</DataArray>\n</PointData>\n<CellData Scalars=\"area\" Normals=\"outward_normal\">\n"
        << "<DataArray type=\"Float64\" Name=\"area\" format=\"ascii\">\n";
     for (double a : triangle_areas(mesh)) os << a << '\n';
+    os << "</DataArray>\n<DataArray type=\"Float64\" Name=\"outward_normal\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const auto& v : n.triangle) os << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
     os << "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
     if (!os) throw std::runtime_error("write failed: " + tmp);
   }

@@ -8,6 +8,8 @@
 #include <Kokkos_Core.hpp>
 #include "src/analysis/bending_calibration.hpp"
 #include "src/io/atomic_file.hpp"
+#include "src/io/flow_field_vti.hpp"
+#include "src/scene/scene_warnings.hpp"
 
 namespace mpcflow::io {
 namespace {
@@ -39,6 +41,8 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     nlohmann::json o = {{"area", est(x.area)},         {"volume", est(x.volume)},
                         {"reduced_volume", est(x.reduced_volume)}, {"asphericity", est(x.asphericity)},
                         {"bending_energy", est(x.bending_energy)}, {"shape_class", x.shape_class}};
+    for (const auto& [name, e] : x.descriptors) o[name] = est(e);
+    for (const auto& [name, f] : x.shape_class_fractions) o["shape_class_fractions"][name] = f;
     o["area"]["target"] = s.membrane.area;
     o["volume"]["target"] = s.membrane.volume;
     // input kappa, and beside it the rigidity the discretised membrane shows where measured
@@ -46,8 +50,52 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     if (const auto r = analysis::measured_kappa_ratio(s.membrane.vertices, s.membrane.area, s.membrane.kappa))
       o["kappa"]["effective"] = {{"value", r->ratio * s.membrane.kappa}, {"error", r->error * s.membrane.kappa},
                                  {"source", "thermal fluctuation spectrum, docs/physics.md section 6"}};
-    if (m == 0) j["membrane"] = o;
-    else j["membrane_" + std::to_string(m)] = o;
+    if (r.membranes.size() == 1) j["membrane"] = o;
+    else j["membranes"].push_back(o);
+  }
+  if (r.capillary) {
+    const analysis::CapillaryFlow& c = *r.capillary;
+    j["capillary"] = {{"vm", est(c.vm)},
+                      {"vves", est(c.vves)},
+                      {"vsol", est(c.vsol)},
+                      {"v0", est(c.v0)},
+                      {"HT_over_HD", est(c.ht_over_hd)},
+                      {"dP_over_vm", est(c.dp_over_vm)},
+                      {"vm_tau_over_Rcap", est(c.vm_tau_over_rcap)},
+                      {"HT", c.ht},
+                      {"eta0", r.eta_theory},
+                      {"Rcap", s.wall.radius},
+                      {"tau", analysis::capillary_tau(r.eta_theory, s.wall.radius, s.solvent.kT)}};
+  }
+  if (!r.counters.empty()) {
+    auto count = [&](const std::string& k) {
+      for (const auto& c : r.counters)
+        if (c.first == k) return double(c.second);
+      return 0.0;
+    };
+    const double bounces = count("bounces"), steps = count("particle_steps"), leaks = count("leaks");
+    j["leaks"] = {{"count", int64_t(leaks)},
+                  {"bounces", int64_t(bounces)},
+                  {"per_bounce", bounces > 0 ? leaks / bounces : 0.0},
+                  {"per_particle_step", steps > 0 ? leaks / steps : 0.0},
+                  {"not_restored", int64_t(count("not_restored"))}};
+    for (const auto& [name, e] : r.scalars)
+      if (name.rfind("leaks.", 0) == 0) j["leaks"][name.substr(6) + "_per_sample"] = est(e);
+  }
+  if (r.field) {
+    const FieldResult& f = *r.field;
+    auto at = [](const analysis::Estimate& e, const std::array<double, 2>& x, double noise) {
+      nlohmann::json o = est(e);
+      o["r"] = x[0];
+      o["zeta"] = x[1];
+      o["noise"] = noise;
+      return o;
+    };
+    j["flow_field"] = {{"max_mach", at(f.max_mach, f.mach_at, f.mach_noise)},
+                       {"density_excess_near_membrane", at(f.density_excess, f.excess_at, f.excess_noise)},
+                       {"sound_speed", srd_sound_speed(s.solvent.kT)},
+                       {"bins", {{"n_r", f.map.n_r}, {"n_z", f.map.n_z}, {"dr", f.map.dr}, {"dz", f.map.dz}}},
+                       {"files", {"flow_field.vti", "flow_field.csv"}}};
   }
   if (s.flow()) {
     j["viscosity"] = est(r.viscosity);
@@ -106,6 +154,10 @@ void write_run_directory(const std::string& dir, const Scene& s, const RunResult
     pr << (s.wall.type == "cylinder" ? "r" : "y") << ",density,vz,vz_error,vz_theory\n" << std::setprecision(10);
     for (const auto& p : r.profile) pr << p.q << ',' << p.density << ',' << p.vz << ',' << p.vz_error << ',' << p.vz_theory << '\n';
     write_file_atomic(dir + "/profile.csv", pr.str());
+  }
+  if (r.field) {
+    write_flow_field_vti(dir + "/flow_field.vti", r.field->map);
+    write_file_atomic(dir + "/flow_field.csv", flow_field_csv(r.field->map));
   }
   write_file_atomic(dir + "/summary.json", summary_json(s, r).dump(2) + "\n");
 }

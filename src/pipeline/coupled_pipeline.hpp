@@ -14,7 +14,6 @@
 //   leak check every run.sync_every steps (default 10): point-in-mesh against the labels, put back (leak_check.hpp);
 //              vertices beyond the wall stop the run (no vertex-wall force: see docs/physics.md §7)
 //   reorder    every run.reorder_every steps, the labels permuted with the particles.
-#include <iomanip>
 #include <memory>
 #include <sstream>
 #include <Kokkos_Timer.hpp>
@@ -23,6 +22,8 @@
 #include "kernels/coupling/membrane_bounce_back.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
 #include "src/io/checkpoint_views.hpp"
+#include "src/io/membrane_snapshots.hpp"
+#include "src/pipeline/capillary_sample.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"
 #include "src/pipeline/stage_timer.hpp"
 #include "src/pipeline/solvent_sample.hpp"
@@ -51,6 +52,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         check_every_(s.run.sync_every > 0 ? s.run.sync_every : 1),
         leak_every_(s.run.sync_every > 0 ? s.run.sync_every : 10),
         profile_geom_(profile),
+        capillary_(capillary_setup(s)),
         profile_bins_("mpcflow::profile_bins", n_bins),
         label_("coupling::label", int(s.n_particles())),
         label_spare_("coupling::label2", int(s.n_particles())),
@@ -139,6 +141,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
+    if (section_.snapshot_every > 0 && last_step_ % section_.snapshot_every == 0) snapshots_.take(snapshot(last_step_));
   }
 
   void check_state(int64_t step) override {
@@ -154,38 +157,74 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                              "the membrane is too close to the wall; use a wider wall.radius or a slower flow)");
   }
 
+  // Observables (docs/physics.md §8): the solvent's, the total momentum, each membrane's shape
+  // (the flow class along z as its shape_class), and with a capillary vves, vsol, the flow-frame
+  // descriptors, the flow field in membrane 0's frame and the particles on the wrong side.
   Sample sample() override {
     Sample out;
     stage_(9, [&] {
       sample_solvent(state_, profile_geom_, profile_bins_, out);
       // total momentum: solvent (mass 1) + vertices (mass M_v), conserved without wall and gravity
-      const auto mp = membrane_momentum();
-      for (int d = 0; d < 3; ++d) out.momentum[d] += mp[d];
+      auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ms_.v);
       const MembraneMesh mesh = ms_.to_mesh();
       const auto eb = dyn_->bending_energy(ms_);
-      for (int m = 0; m < mesh.n_membranes(); ++m) out.membranes.push_back({analyse_membrane(mesh, m), eb[m]});
-      const double vves = mp[2] / (model_.mass * ms_.n_vertices());
+      double vves = 0;
+      for (int m = 0; m < mesh.n_membranes(); ++m) {
+        std::array<double, 3> p{0, 0, 0};
+        for (int i = mesh.vertex_offset[m]; i < mesh.vertex_offset[m + 1]; ++i)
+          for (int d = 0; d < 3; ++d) p[d] += model_.mass * double(v(i, d));
+        for (int d = 0; d < 3; ++d) out.momentum[d] += p[d];
+        vves += p[2];
+        MembraneShape sh = analyse_membrane(mesh, m);
+        const double vz = p[2] / (model_.mass * (mesh.vertex_offset[m + 1] - mesh.vertex_offset[m]));
+        if (capillary_.on) add_flow_shape(mesh, m, capillary_.axis, vz, sh, out);
+        out.membranes.push_back({sh, eb[m]});
+      }
+      vves /= model_.mass * ms_.n_vertices();
+      const double vsol = solvent_outside_vz();
+      if (capillary_.on) {
+        out.scalars.push_back({"capillary.vves", vves});
+        out.scalars.push_back({"capillary.vsol", vsol});
+        out.scalars.push_back({"leaks.wrong_side", double(label_mismatches())});
+        double z_ref = 0;
+        for (int i = mesh.vertex_offset[0]; i < mesh.vertex_offset[1]; ++i) z_ref += mesh.x[i][2];
+        field_.sample(state_.x, state_.v, ms_.x, ms_.v, capillary_, z_ref / mesh.vertex_offset[1], out);
+      }
       const auto& sh = out.membranes[0].shape;
-      series_ << last_step_ << ',' << last_step_ * model_.dt << ',' << out.temperature << ',' << vves << ','
-              << solvent_outside_vz() << ',' << out.mean_vz << ',' << sh.reduced_volume << ',' << sh.asphericity << ','
-              << sh.shape_class << ',' << counts_.bounces << ',' << counts_.leaks << ',' << counts_.not_restored << ','
-              << dyn_->flips().accepted << '\n';
+      const auto& f = out.scalars;
+      auto named = [&](const std::string& key) {
+        for (const auto& x : f)
+          if (x.first == key) return x.second;
+        return 0.0;
+      };
+      series_ << last_step_ << ',' << last_step_ * model_.dt << ',' << out.temperature << ',' << vves << ',' << vsol
+              << ',' << out.mean_vz << ',' << sh.reduced_volume << ',' << sh.asphericity << ','
+              << named("membrane.0.lmax") << ',' << named("membrane.0.rmax") << ',' << named("membrane.0.ldmp") << ','
+              << named("membrane.0.h_front") << ',' << named("membrane.0.h_rear") << ',' << sh.shape_class << ','
+              << counts_.bounces << ',' << counts_.leaks << ',' << counts_.not_restored << ',' << dyn_->flips().accepted
+              << '\n';
     });
     return out;
   }
 
-  void write_outputs(const std::string& dir) const override {
-    io::write_file_atomic(dir + "/coupled_timeseries.csv",
-                          "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,shape_class,bounces,leaks,"
-                          "leaks_not_restored,flips_accepted\n" + series_.str());
-    const MembraneMesh mesh = ms_.to_mesh();
-    std::ostringstream name;
-    name << dir << "/membrane_" << std::setw(9) << std::setfill('0') << last_step_ << ".vtp";
-    write_membrane_vtp(name.str(), mesh, mean_curvature(mesh, dyn_->curvature_vectors(ms_)));
+  std::vector<std::pair<std::string, int64_t>> counters() const override {
+    return {{"bounces", counts_.bounces},
+            {"leaks", counts_.leaks},
+            {"not_restored", counts_.not_restored},
+            {"particle_steps", counts_.particle_steps}};
   }
 
-  // Checkpoints: the solvent, its labels, the membranes (membrane_checkpoint.hpp) and the
-  // counters. The output records (coupled_timeseries.csv) restart empty on a resume.
+  void write_outputs(const std::string& dir) const override {
+    io::write_file_atomic(dir + "/coupled_timeseries.csv",
+                          "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,lmax,rmax,ldmp,h_front,"
+                          "h_rear,shape_class,bounces,leaks,leaks_not_restored,flips_accepted\n" + series_.str());
+    snapshots_.write(dir);
+    write_membrane_snapshot(dir, snapshot(last_step_));
+  }
+
+  // Checkpoints: the solvent, its labels, the membranes (membrane_checkpoint.hpp), the counters
+  // and, on a resume, the output records (coupled_timeseries.csv so far, the snapshots), so a
+  // resumed run writes the files of one never stopped.
   void save_state(io::CheckpointWriter& w) const override {
     io::put_view(w, "solvent.x", state_.x);
     io::put_view(w, "solvent.v", state_.v);
@@ -194,6 +233,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     w.put_scalar<int32_t>("membrane.network_pending", network_pending_);
     const std::vector<int64_t> c{counts_.bounces, counts_.leaks, counts_.not_restored, counts_.particle_steps};
     w.put("coupling.counts", c);
+    w.put_text("coupling.series_csv", series_.str());
+    w.put_scalar<int64_t>("coupling.last_step", last_step_);
+    snapshots_.save(w);
   }
   void load_state(const io::CheckpointReader& r, bool resume) override {
     io::get_view(r, "solvent.x", state_.x);
@@ -201,10 +243,14 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     io::get_view(r, "coupling.label", label_);
     load_membrane_state(r, ms_, *dyn_);
     network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
+    last_step_ = r.scalar<int64_t>("coupling.last_step");
     if (!resume) return;
     const auto c = r.get<int64_t>("coupling.counts");
     if (c.size() != 4) throw io::CheckpointError(r.origin() + ": coupling.counts of another version");
     counts_ = {c[0], c[1], c[2], c[3]};
+    series_.str(r.text("coupling.series_csv"));
+    series_.seekp(0, std::ios::end);
+    snapshots_.load(r, ms_.to_mesh());
   }
 
   int n_particles() const override { return state_.size() + ms_.n_vertices(); }
@@ -278,12 +324,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     return out;
   }
 
-  std::array<double, 3> membrane_momentum() const {
-    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ms_.v);
-    std::array<double, 3> p{0, 0, 0};
-    for (int i = 0; i < ms_.n_vertices(); ++i)
-      for (int d = 0; d < 3; ++d) p[d] += model_.mass * double(v(i, d));
-    return p;
+  MembraneSnapshot snapshot(int64_t step) const {
+    MembraneSnapshot s{step, ms_.to_mesh(), {}};
+    s.curvature = mean_curvature(s.mesh, dyn_->curvature_vectors(ms_));
+    return s;
   }
 
   // Mean v_z of the solvent outside every membrane (label -1).
@@ -316,6 +360,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   int check_every_;  // escapes and vertices beyond the wall: run.sync_every, else every step
   int leak_every_;   // leak check: run.sync_every, else every 10 steps
   observables::ProfileGeometry<Real> profile_geom_;
+  CapillarySetup capillary_;
   Kokkos::View<double* [2], Kokkos::LayoutRight, mem> profile_bins_;
   View1<int, Exec> label_, label_spare_;
   StageTimer stage_;
@@ -331,5 +376,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   CouplingCounts counts_;
   std::ostringstream series_;
   int64_t last_step_ = 0;
+  FlowFieldSampler<Real, Exec> field_;
+  MembraneSnapshots snapshots_;
 };
 }  // namespace mpcflow

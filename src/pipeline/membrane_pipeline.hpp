@@ -2,13 +2,12 @@
 // A standalone membrane scene (no solvent): one closed membrane built from the [membrane]
 // section, advanced by MembraneDynamics (substeps of velocity Verlet + Langevin, flip sweeps),
 // sampled by the shape analysis. Writes membrane_timeseries.csv and .vtp snapshots.
-#include <iomanip>
 #include <memory>
 #include <sstream>
 #include <Kokkos_Timer.hpp>
 #include "src/analysis/membrane_shape.hpp"
 #include "src/io/atomic_file.hpp"
-#include "src/io/membrane_vtp.hpp"
+#include "src/io/membrane_snapshots.hpp"
 #include "src/pipeline/membrane_checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/membrane_start.hpp"
@@ -117,65 +116,30 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
     io::write_file_atomic(dir + "/membrane_timeseries.csv",
                           "step,time,temperature,area,volume,reduced_volume,asphericity,bending_energy,shape_class,"
                           "flips_accepted,flips_proposed\n" + series_.str());
-    for (const auto& s : snapshots_) write_snapshot(dir, s.first, s.second);
-    write_snapshot(dir, last_step_, current());
+    snapshots_.write(dir);
+    write_membrane_snapshot(dir, current(last_step_));
   }
 
  private:
-  struct Snap {
-    MembraneMesh mesh;
-    std::vector<double> curvature;
-  };
-  Snap current() const {
-    Snap s{state_.to_mesh(), {}};
+  MembraneSnapshot current(int64_t step) const {
+    MembraneSnapshot s{step, state_.to_mesh(), {}};
     s.curvature = mean_curvature(s.mesh, dyn_->curvature_vectors(state_));
     return s;
   }
-  void snapshot(int64_t step) { snapshots_.push_back({step, current()}); }
+  void snapshot(int64_t step) { snapshots_.take(current(step)); }
   // The pipeline's records for its outputs: membrane_timeseries.csv so far and the snapshots.
   void save_records(io::CheckpointWriter& w) const {
     w.put_text("membrane.series_csv", series_.str());
     w.put_scalar<int64_t>("membrane.last_step", last_step_);
     w.put_scalar<int32_t>("membrane.network_pending", network_pending_);
-    std::vector<int64_t> steps;
-    std::vector<double> x, h;
-    std::vector<int32_t> tri;
-    for (const auto& [step, snap] : snapshots_) {
-      steps.push_back(step);
-      for (const auto& p : snap.mesh.x) x.insert(x.end(), p.begin(), p.end());
-      for (const auto& t : snap.mesh.triangles) tri.insert(tri.end(), t.begin(), t.end());
-      h.insert(h.end(), snap.curvature.begin(), snap.curvature.end());
-    }
-    w.put("membrane.snapshot_step", steps);
-    w.put("membrane.snapshot_x", x);
-    w.put("membrane.snapshot_triangles", tri);
-    w.put("membrane.snapshot_curvature", h);
+    snapshots_.save(w);
   }
   void load_records(const io::CheckpointReader& r) {
     series_.str(r.text("membrane.series_csv"));
     series_.seekp(0, std::ios::end);
     last_step_ = r.scalar<int64_t>("membrane.last_step");
     network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
-    const auto steps = r.get<int64_t>("membrane.snapshot_step");
-    const auto x = r.get<double>("membrane.snapshot_x");
-    const auto tri = r.get<int32_t>("membrane.snapshot_triangles");
-    const auto h = r.get<double>("membrane.snapshot_curvature");
-    MembraneMesh shape = state_.to_mesh();  // offsets and sizes; positions and triangles from the file
-    const size_t nv = shape.x.size(), nt = shape.triangles.size();
-    if (x.size() != steps.size() * 3 * nv || tri.size() != steps.size() * 3 * nt || h.size() != steps.size() * nv)
-      throw io::CheckpointError(r.origin() + ": membrane snapshots of another mesh size");
-    snapshots_.clear();
-    for (size_t k = 0; k < steps.size(); ++k) {
-      Snap s{shape, std::vector<double>(h.begin() + k * nv, h.begin() + (k + 1) * nv)};
-      for (size_t i = 0; i < nv; ++i) s.mesh.x[i] = {x[3 * (k * nv + i)], x[3 * (k * nv + i) + 1], x[3 * (k * nv + i) + 2]};
-      for (size_t t = 0; t < nt; ++t) s.mesh.triangles[t] = {tri[3 * (k * nt + t)], tri[3 * (k * nt + t) + 1], tri[3 * (k * nt + t) + 2]};
-      snapshots_.push_back({steps[k], std::move(s)});
-    }
-  }
-  static void write_snapshot(const std::string& dir, int64_t step, const Snap& s) {
-    std::ostringstream name;
-    name << dir << "/membrane_" << std::setw(9) << std::setfill('0') << step << ".vtp";
-    write_membrane_vtp(name.str(), s.mesh, s.curvature);
+    snapshots_.load(r, state_.to_mesh());
   }
 
   MembraneSection section_;
@@ -183,7 +147,7 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
   MembraneState<Real, Exec> state_;
   std::unique_ptr<MembraneDynamics<Real, Exec>> dyn_;
   std::vector<StageTime> times_;
-  std::vector<std::pair<int64_t, Snap>> snapshots_;
+  MembraneSnapshots snapshots_;
   std::ostringstream series_;
   int64_t last_step_ = 0;
   bool network_pending_ = false;

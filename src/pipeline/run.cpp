@@ -3,6 +3,8 @@
 #include <Kokkos_Timer.hpp>
 #include "src/analysis/poiseuille_fit.hpp"
 #include "src/analysis/srd_theory.hpp"
+#include "src/scene/scene_warnings.hpp"
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -24,30 +26,127 @@ std::vector<analysis::ProfileBin> to_fit_bins(const std::vector<std::array<doubl
   return bins;
 }
 
-std::vector<MembraneResult> membrane_results(const std::vector<std::vector<MembraneSample>>& samples, int blocks) {
-  std::vector<MembraneResult> out;
-  if (samples.empty()) return out;
-  for (size_t m = 0; m < samples.front().size(); ++m) {
-    std::vector<double> a, v, vs, asph, eb;
-    std::map<std::string, int> classes;
-    for (const auto& s : samples) {
-      const MembraneSample& x = s[m];
-      a.push_back(x.shape.area);
-      v.push_back(x.shape.volume);
-      vs.push_back(x.shape.reduced_volume);
-      asph.push_back(x.shape.asphericity);
-      eb.push_back(x.bending_energy);
-      ++classes[x.shape.shape_class];
-    }
-    MembraneResult r{analysis::block_average(a, blocks), analysis::block_average(v, blocks),
-                     analysis::block_average(vs, blocks), analysis::block_average(asph, blocks),
-                     analysis::block_average(eb, blocks), ""};
-    int best = 0;
-    for (const auto& c : classes)
-      if (c.second > best) { best = c.second; r.shape_class = c.first; }
-    out.push_back(r);
+// Block averages of named series; names_ and rows as RunLoop keeps them.
+class NamedSeries {
+ public:
+  NamedSeries(const std::vector<std::string>& names, const std::vector<double>& rows) : names_(names), rows_(rows) {}
+  bool has(const std::string& name) const { return index(name) >= 0; }
+  std::vector<double> series(const std::string& name) const {
+    const int k = index(name);
+    std::vector<double> out;
+    for (size_t at = size_t(k); k >= 0 && at < rows_.size(); at += names_.size()) out.push_back(rows_[at]);
+    return out;
+  }
+
+ private:
+  int index(const std::string& name) const {
+    for (size_t k = 0; k < names_.size(); ++k)
+      if (names_[k] == name) return int(k);
+    return -1;
+  }
+  const std::vector<std::string>& names_;
+  const std::vector<double>& rows_;
+};
+
+const char* const kMembraneScalars[] = {"area", "volume", "reduced_volume", "asphericity", "bending_energy"};
+
+// The most frequent value of each label over the samples, and each value's fraction.
+struct LabelCount {
+  std::string most;
+  std::vector<std::pair<std::string, double>> fractions;
+};
+LabelCount count_label(const std::vector<std::string>& values, size_t column, size_t stride) {
+  std::map<std::string, int> n;
+  int total = 0;
+  for (size_t at = column; at < values.size(); at += stride, ++total) ++n[values[at]];
+  LabelCount out;
+  int best = 0;
+  for (const auto& [name, k] : n) {
+    if (k > best) { best = k; out.most = name; }
+    out.fractions.push_back({name, double(k) / total});
   }
   return out;
+}
+
+std::vector<MembraneResult> membrane_results(const std::vector<NamedEstimate>& scalars,
+                                             const std::vector<std::string>& label_names,
+                                             const std::vector<std::string>& labels) {
+  std::vector<MembraneResult> out;
+  for (int m = 0;; ++m) {
+    const std::string prefix = "membrane." + std::to_string(m) + ".";
+    MembraneResult r;
+    bool found = false;
+    for (const auto& [name, e] : scalars) {
+      if (name.compare(0, prefix.size(), prefix) != 0) continue;
+      found = true;
+      const std::string key = name.substr(prefix.size());
+      analysis::Estimate* basic[] = {&r.area, &r.volume, &r.reduced_volume, &r.asphericity, &r.bending_energy};
+      bool is_basic = false;
+      for (int k = 0; k < 5; ++k)
+        if (key == kMembraneScalars[k]) { *basic[k] = e; is_basic = true; }
+      if (!is_basic) r.descriptors.push_back({key, e});
+    }
+    if (!found) return out;
+    for (size_t k = 0; k < label_names.size(); ++k)
+      if (label_names[k] == prefix + "shape_class") {
+        const LabelCount c = count_label(labels, k, label_names.size());
+        r.shape_class = c.most;
+        r.shape_class_fractions = c.fractions;
+      }
+    out.push_back(std::move(r));
+  }
+}
+
+// The capillary observables from the sampled vves and vsol (docs/physics.md §8): eta0 the SRD
+// theory viscosity, Rcap the wall radius, HT = (sum of the membranes' mean volumes) / (pi Rcap^2 Lz).
+analysis::CapillaryFlow capillary_result(const Scene& s, const NamedSeries& named, const std::vector<MembraneResult>& mem,
+                                         double eta0, int blocks) {
+  double volume = 0;
+  for (const auto& m : mem) volume += m.volume.value;
+  const double rcap = s.wall.radius, rho = s.solvent.density / std::pow(s.box.cell, 3);
+  const analysis::CapillaryGeometry g{rcap, s.box.lz, eta0, s.solvent.kT,
+                                      analysis::poiseuille_mean_velocity(s.solvent.gravity, rho, eta0, rcap),
+                                      volume / (M_PI * rcap * rcap * s.box.lz)};
+  return analysis::capillary_flow(named.series("capillary.vves"), named.series("capillary.vsol"), g, blocks);
+}
+
+void add_to(std::vector<std::array<double, 3>>& acc, const std::vector<std::array<double, 3>>& x) {
+  if (acc.empty()) acc.assign(x.size(), {0.0, 0.0, 0.0});
+  for (size_t k = 0; k < x.size(); ++k)
+    for (int c = 0; c < 3; ++c) acc[k][c] += x[k][c];
+}
+
+// The field's extremes over whole-run sums and their block spread.
+FieldResult field_result(const Scene& s, const std::vector<std::vector<std::array<double, 3>>>& blocks,
+                         const std::vector<std::vector<std::array<double, 3>>>& membrane_blocks,
+                         const std::vector<int>& block_samples, double v_frame) {
+  const FieldGrid g = field_grid(s);
+  const double rho0 = s.solvent.density / std::pow(s.box.cell, 3), cs = srd_sound_speed(s.solvent.kT);
+  std::vector<std::array<double, 3>> all, all_m;
+  std::vector<double> mach_b, excess_b;
+  int n_samples = 0;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].empty()) continue;
+    add_to(all, blocks[b]);
+    add_to(all_m, membrane_blocks[b]);
+    n_samples += block_samples[b];
+    const auto x = analysis::field_extremes(
+        analysis::flow_field_map(blocks[b], g.n_r, g.n_z, g.dr, g.dz, g.lz, block_samples[b], 0.0), membrane_blocks[b],
+        rho0, s.solvent.kT, cs);
+    mach_b.push_back(x.max_mach);
+    excess_b.push_back(x.density_excess);
+  }
+  FieldResult r;
+  r.map = analysis::flow_field_map(all, g.n_r, g.n_z, g.dr, g.dz, g.lz, n_samples, v_frame);
+  const auto x = analysis::field_extremes(analysis::flow_field_map(all, g.n_r, g.n_z, g.dr, g.dz, g.lz, n_samples, 0.0),
+                                          all_m, rho0, s.solvent.kT, cs);
+  r.max_mach = {x.max_mach, analysis::mean_and_error(mach_b).error};
+  r.density_excess = {x.density_excess, analysis::mean_and_error(excess_b).error};
+  r.mach_at = x.mach_at;
+  r.excess_at = x.excess_at;
+  r.mach_noise = x.mach_noise;
+  r.excess_noise = x.excess_noise;
+  return r;
 }
 
 void check_sample(const Sample& s, int64_t step, const Scene& scene) {
@@ -63,11 +162,15 @@ void check_sample(const Sample& s, int64_t step, const Scene& scene) {
 }  // namespace
 
 RunLoop::RunLoop(const Scene& scene, Pipeline& pipeline, int64_t origin)
-    : scene_(scene), pipe_(pipeline), origin_(origin), block_profile_(scene.run.blocks) {}
+    : scene_(scene),
+      pipe_(pipeline),
+      origin_(origin),
+      block_profile_(scene.run.blocks),
+      block_field_(scene.run.blocks),
+      block_field_membrane_(scene.run.blocks) {}
 
 bool RunLoop::run(const std::function<bool(int64_t)>& after_step, const Progress& progress) {
   const int64_t total = total_steps(), first = done_;
-  const int B = scene_.run.blocks;
   Kokkos::Timer timer;
   double last_report = 0;
   auto account = [&] {
@@ -84,14 +187,7 @@ bool RunLoop::run(const std::function<bool(int64_t)>& after_step, const Progress
       series_.push_back({step, s.temperature, s.momentum[0], s.momentum[1], s.momentum[2], s.mean_vz});
       temps_.push_back(s.temperature);
       vzs_.push_back(s.mean_vz);
-      if (!s.membranes.empty()) membrane_samples_.push_back(s.membranes);
-      const int b = int(std::min<int64_t>(B - 1, sampled * B / scene_.run.steps));
-      auto& acc = block_profile_[b];
-      if (acc.empty()) acc.assign(s.profile.size(), {0.0, 0.0});
-      for (size_t k = 0; k < s.profile.size(); ++k) {
-        acc[k][0] += s.profile[k][0];
-        acc[k][1] += s.profile[k][1];
-      }
+      record(s, block_of(sampled));
     }
     ++done_;
     if (progress && timer.seconds() - last_report > 0.5) {
@@ -106,6 +202,50 @@ bool RunLoop::run(const std::function<bool(int64_t)>& after_step, const Progress
   pipe_.check_state(origin_ + total - 1);
   account();
   return true;
+}
+
+int RunLoop::block_of(int64_t sampled) const {
+  return int(std::min<int64_t>(scene_.run.blocks - 1, sampled * scene_.run.blocks / scene_.run.steps));
+}
+
+void RunLoop::record(const Sample& s, int b) {
+  auto& acc = block_profile_[b];
+  if (acc.empty()) acc.assign(s.profile.size(), {0.0, 0.0});
+  for (size_t k = 0; k < s.profile.size(); ++k) {
+    acc[k][0] += s.profile[k][0];
+    acc[k][1] += s.profile[k][1];
+  }
+  if (!s.field.empty()) {
+    add_to(block_field_[b], s.field);
+    add_to(block_field_membrane_[b], s.field_membrane);
+  }
+  // the membranes' shape, then the pipeline's own scalars and labels
+  std::vector<std::pair<std::string, double>> named;
+  std::vector<std::pair<std::string, std::string>> labels;
+  for (size_t m = 0; m < s.membranes.size(); ++m) {
+    const std::string p = "membrane." + std::to_string(m) + ".";
+    const MembraneShape& sh = s.membranes[m].shape;
+    const double v[] = {sh.area, sh.volume, sh.reduced_volume, sh.asphericity, s.membranes[m].bending_energy};
+    for (int k = 0; k < 5; ++k) named.push_back({p + kMembraneScalars[k], v[k]});
+    labels.push_back({p + "shape_class", sh.shape_class});
+  }
+  named.insert(named.end(), s.scalars.begin(), s.scalars.end());
+  labels.insert(labels.end(), s.labels.begin(), s.labels.end());
+  const bool first = values_.empty() && label_values_.empty();
+  if (first) {
+    for (const auto& x : named) names_.push_back(x.first);
+    for (const auto& x : labels) label_names_.push_back(x.first);
+  }
+  auto differ = [](const auto& a, const std::vector<std::string>& names) {
+    if (a.size() != names.size()) return true;
+    for (size_t k = 0; k < a.size(); ++k)
+      if (a[k].first != names[k]) return true;
+    return false;
+  };
+  if (differ(named, names_) || differ(labels, label_names_))
+    throw std::logic_error("a sample's named observables differ from the first sample's");
+  for (const auto& x : named) values_.push_back(x.second);
+  for (const auto& x : labels) label_values_.push_back(x.second);
 }
 
 RunResult run_scene(const Scene& scene, Pipeline& pipe, const Progress& progress) {
@@ -131,13 +271,24 @@ RunResult RunLoop::result() const {
   res.series = series_;
   res.temperature = analysis::block_average(temps, B);
   res.mean_velocity = analysis::block_average(vzs_, B);
-  res.membranes = membrane_results(membrane_samples_, B);
+  const NamedSeries named(names_, values_);
+  for (const auto& n : names_) res.scalars.push_back({n, analysis::block_average(named.series(n), B)});
+  res.membranes = membrane_results(res.scalars, label_names_, label_values_);
+  res.counters = pipe_.counters();
 
   const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
                                        scene.solvent.alpha_deg * M_PI / 180.0);
   res.eta_theory = th.eta;
   res.eta_kin_theory = th.eta_kin;
   res.eta_col_theory = th.eta_col;
+  if (named.has("capillary.vves") && named.has("capillary.vsol") && !temps.empty())
+    res.capillary = capillary_result(scene, named, res.membranes, th.eta, B);
+  if (std::any_of(block_field_.begin(), block_field_.end(), [](const auto& b) { return !b.empty(); })) {
+    std::vector<int> per_block(B, 0);
+    for (const auto& p : series_) ++per_block[block_of(p.step - origin_ - scene.run.warmup)];
+    res.field = field_result(scene, block_field_, block_field_membrane_, per_block,
+                             res.capillary ? res.capillary->vves.value : 0.0);
+  }
   if (!scene.flow() || temps.empty()) return res;  // no samples yet: an interrupted warm-up
 
   const bool cyl = scene.wall.type == "cylinder";
@@ -205,20 +356,26 @@ void RunLoop::save(io::CheckpointWriter& w) const {
   }
   w.put("run.profile.bins", bins);
   w.put("run.profile.sums", sums);
-  // membrane samples: only what the block averages use
-  std::vector<int64_t> per_sample;
-  std::vector<double> m;
-  std::string classes;
-  for (const auto& s : membrane_samples_) {
-    per_sample.push_back(int64_t(s.size()));
-    for (const auto& x : s) {
-      m.insert(m.end(), {x.shape.area, x.shape.volume, x.shape.reduced_volume, x.shape.asphericity, x.bending_energy});
-      classes += x.shape.shape_class + "\n";
+  std::string names, label_names;
+  for (const auto& n : names_) names += n + "\n";
+  for (const auto& n : label_names_) label_names += n + "\n";
+  w.put_text("run.scalars.names", names);
+  w.put("run.scalars.values", values_);
+  w.put_text("run.labels.names", label_names);
+  std::string labels;
+  for (const auto& x : label_values_) labels += x + "\n";
+  w.put_text("run.labels.values", labels);
+  for (const auto* f : {&block_field_, &block_field_membrane_}) {
+    const std::string key = f == &block_field_ ? "run.field" : "run.field_membrane";
+    std::vector<int64_t> n;
+    std::vector<double> x;
+    for (const auto& acc : *f) {
+      n.push_back(int64_t(acc.size()));
+      for (const auto& b : acc) x.insert(x.end(), b.begin(), b.end());
     }
+    w.put(key + ".bins", n);
+    w.put(key + ".sums", x);
   }
-  w.put("run.membrane.count", per_sample);
-  w.put("run.membrane.values", m);
-  w.put_text("run.membrane.classes", classes);
 }
 
 void RunLoop::load(const io::CheckpointReader& r) {
@@ -244,22 +401,32 @@ void RunLoop::load(const io::CheckpointReader& r) {
     for (auto& x : block_profile_[b]) { x = {sums[at], sums[at + 1]}; at += 2; }
   }
   if (at != sums.size()) bad("profile sums");
-  const auto per_sample = r.get<int64_t>("run.membrane.count");
-  const auto m = r.get<double>("run.membrane.values");
-  std::istringstream classes(r.text("run.membrane.classes"));
-  membrane_samples_.clear();
-  at = 0;
-  for (int64_t n : per_sample) {
-    if (n < 0 || at + 5 * size_t(n) > m.size()) bad("membrane samples");
-    std::vector<MembraneSample> s(static_cast<size_t>(n));
-    for (auto& x : s) {
-      x.shape.area = m[at]; x.shape.volume = m[at + 1]; x.shape.reduced_volume = m[at + 2];
-      x.shape.asphericity = m[at + 3]; x.bending_energy = m[at + 4];
-      at += 5;
-      if (!std::getline(classes, x.shape.shape_class)) bad("membrane shape classes");
+  auto lines = [&](const std::string& key) {
+    std::vector<std::string> out;
+    std::istringstream is(r.text(key));
+    for (std::string line; std::getline(is, line);) out.push_back(line);
+    return out;
+  };
+  names_ = lines("run.scalars.names");
+  label_names_ = lines("run.labels.names");
+  values_ = r.get<double>("run.scalars.values");
+  label_values_ = lines("run.labels.values");
+  const size_t n_samples = steps.size();
+  if (values_.size() != (names_.empty() ? 0 : n_samples * names_.size()) ||
+      label_values_.size() != (label_names_.empty() ? 0 : n_samples * label_names_.size()))
+    bad("named observables");
+  for (auto* f : {&block_field_, &block_field_membrane_}) {
+    const std::string key = f == &block_field_ ? "run.field" : "run.field_membrane";
+    const auto n = r.get<int64_t>(key + ".bins");
+    const auto x = r.get<double>(key + ".sums");
+    if (int(n.size()) != scene_.run.blocks) bad(key + " blocks");
+    size_t k = 0;
+    for (size_t b = 0; b < n.size(); ++b) {
+      if (n[b] < 0 || k + 3 * size_t(n[b]) > x.size()) bad(key + " sums");
+      (*f)[b].assign(size_t(n[b]), {0.0, 0.0, 0.0});
+      for (auto& v : (*f)[b]) { v = {x[k], x[k + 1], x[k + 2]}; k += 3; }
     }
-    membrane_samples_.push_back(std::move(s));
+    if (k != x.size()) bad(key + " sums");
   }
-  if (at != m.size()) bad("membrane samples");
 }
 }  // namespace mpcflow

@@ -1,9 +1,12 @@
 #pragma once
 // Runs a scene: warm-up, sampled steps, block-averaged results with error bars.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 #include "src/analysis/block_average.hpp"
+#include "src/analysis/capillary_flow.hpp"
+#include "src/analysis/flow_field_map.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/scene_warnings.hpp"
@@ -16,10 +19,24 @@ struct SeriesPoint {
 struct ProfileRow {
   double q, density, vz, vz_error, vz_theory;
 };
-// Block averages of one membrane's observables; shape_class is the most frequent class.
+using NamedEstimate = std::pair<std::string, analysis::Estimate>;
+// Block averages of one membrane's observables; shape_class is the most frequent class over the
+// samples, shape_class_fractions the fraction of samples in each class.
 struct MembraneResult {
   analysis::Estimate area, volume, reduced_volume, asphericity, bending_energy;
+  std::vector<NamedEstimate> descriptors;  // the pipeline's further "membrane.<m>.<name>" scalars, by name
   std::string shape_class;
+  std::vector<std::pair<std::string, double>> shape_class_fractions;
+};
+// The vesicle-frame flow field and what is read off it (docs/physics.md §8): the largest Mach
+// number |<v>| / c_s of a bin (lab frame) and the largest density excess rho / rho0 - 1 of the
+// bins at the membrane; values from the whole map, errors from the spread of the per-block maps
+// (the maximum of a noisier block map is biased up: compare the value with its noise floor).
+struct FieldResult {
+  analysis::FlowFieldMap map;  // v_z relative to the mean vves
+  analysis::Estimate max_mach, density_excess;
+  std::array<double, 2> mach_at{0, 0}, excess_at{0, 0};  // (r, zeta) of the bins
+  double mach_noise = 0, excess_noise = 0;                // their bins' noise floors (analysis::FieldExtremes)
 };
 struct RunResult {
   int64_t steps = 0;  // total steps of the scene (warm-up + sampled)
@@ -37,13 +54,17 @@ struct RunResult {
   double mean_velocity_theory = 0;  // rho g R^2 / (8 eta_theory) (cylinder), rho g d^2 / (12 eta) (slit)
   double fit_q_max = 0;              // the Poiseuille fit uses the bins with q < fit_q_max (the bulk)
   std::vector<MembraneResult> membranes;
+  std::vector<NamedEstimate> scalars;  // every named scalar of the samples, block-averaged
+  std::optional<analysis::CapillaryFlow> capillary;  // with "capillary.vves" and "capillary.vsol" samples
+  std::vector<std::pair<std::string, int64_t>> counters;
+  std::optional<FieldResult> field;
 };
 
 // progress(step, total, steps_per_s) is called about twice per second when set.
 using Progress = std::function<void(int64_t, int64_t, double)>;
 
-// The step loop and its accumulators (time series, block sums of the profile, membrane
-// samples). save/load put all of them in a checkpoint, so a run resumed at any step (in the
+// The step loop and its accumulators (time series, block sums of the profile and the flow
+// field, the named scalars and labels of every sample). save/load put all of them in a checkpoint, so a run resumed at any step (in the
 // warm-up, inside a block) ends with the same bytes as one never stopped.
 class RunLoop {
  public:
@@ -70,7 +91,14 @@ class RunLoop {
   std::vector<SeriesPoint> series_;
   std::vector<double> temps_, vzs_;
   std::vector<std::vector<std::array<double, 2>>> block_profile_;  // per block, per bin {count, sum v_z}
-  std::vector<std::vector<MembraneSample>> membrane_samples_;
+  // named scalars and labels: the names of the first sample, then one row per sample
+  std::vector<std::string> names_, label_names_;
+  std::vector<double> values_;
+  std::vector<std::string> label_values_;
+  // per block, per bin: the flow-field sums of the solvent and of the membrane (Sample::field)
+  std::vector<std::vector<std::array<double, 3>>> block_field_, block_field_membrane_;
+  void record(const Sample& s, int block);
+  int block_of(int64_t sampled) const;  // the block a sample (counted from the end of the warm-up) falls in
 };
 
 RunResult run_scene(const Scene& scene, Pipeline& pipeline, const Progress& progress = {});
