@@ -19,7 +19,7 @@ inline MembraneModel membrane_model(const MembraneSection& m, const MembraneMesh
   MembraneModel p;
   p.kappa = m.kappa;
   p.k_S = m.k_area;
-  p.S0 = m.area / double(mesh.triangles.size());
+  p.S0 = m.area * mesh.n_membranes() / double(mesh.triangles.size());  // membrane.area is per membrane
   p.k_V = m.k_volume;
   p.k_b = m.k_tether;
   p.l_min = m.l_min; p.l_c1 = m.l_c1; p.l_c0 = m.l_c0; p.l_max = m.l_max;

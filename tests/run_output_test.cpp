@@ -1,0 +1,55 @@
+// summary.json of a coupled capillary run (src/io/run_output.cpp): two vesicles give the list
+// `membranes`, each with the flow-frame descriptors and class fractions; `capillary` with the
+// hematocrit of both volumes; `leaks` from the pipeline's counters; `flow_field` and its files.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <filesystem>
+#include "src/io/run_output.hpp"
+#include "tiny_scenes.hpp"
+
+using namespace mpcflow;
+
+TEST(RunOutput, CoupledCapillarySummary) {
+  const Scene s = load_scene("", {"run.seed=3", "run.warmup=4", "run.steps=16", "run.sample_every=4", "run.blocks=2",
+                                  "membrane.count=2"},
+                             test::tiny_coupled);
+  auto pipe = make_pipeline(s);
+  const RunResult r = run_scene(s, *pipe);
+  const auto j = io::summary_json(s, r);
+  EXPECT_FALSE(j.contains("membrane"));
+  ASSERT_EQ(j["membranes"].size(), 2u);
+  double volume = 0;
+  for (const auto& m : j["membranes"]) {
+    for (const char* k : {"lmax", "rmax", "ldmp", "h_front", "h_rear", "gyration_1", "gyration_3", "lmax_over_2rmax",
+                          "ldmp_over_lmax", "vz"})
+      EXPECT_TRUE(m.contains(k) && m[k].contains("value") && m[k].contains("error")) << k;
+    double total = 0;
+    for (const auto& f : m["shape_class_fractions"].items()) total += f.value().get<double>();
+    EXPECT_NEAR(total, 1.0, 1e-12);
+    EXPECT_TRUE(m["shape_class_fractions"].contains(m["shape_class"].get<std::string>()));
+    volume += m["volume"]["value"].get<double>();
+  }
+  const auto& c = j["capillary"];
+  for (const char* k : {"vm", "vves", "vsol", "v0", "HT_over_HD", "dP_over_vm", "vm_tau_over_Rcap"})
+    EXPECT_TRUE(c.contains(k) && std::isfinite(c[k]["value"].get<double>())) << k;
+  EXPECT_NEAR(c["HT"].get<double>(), volume / (M_PI * 16 * 10), 1e-12);
+  // vm = (1 - HT) vsol + HT vves on the means, and vm tau / Rcap with tau = eta0 Rcap^3 / kT
+  const double ht = c["HT"], vm = c["vm"]["value"];
+  EXPECT_NEAR(vm, (1 - ht) * c["vsol"]["value"].get<double>() + ht * c["vves"]["value"].get<double>(), 1e-15);
+  EXPECT_NEAR(c["vm_tau_over_Rcap"]["value"].get<double>(), vm * c["eta0"].get<double>() * 16, 1e-12);
+  const auto& l = j["leaks"];
+  EXPECT_GT(l["bounces"].get<int64_t>(), 0);
+  EXPECT_EQ(l["count"].get<int64_t>(), 0);
+  EXPECT_EQ(l["wrong_side_per_sample"]["value"].get<double>(), 0.0);
+  const auto& f = j["flow_field"];
+  EXPECT_EQ(f["bins"]["n_r"], 16);
+  EXPECT_EQ(f["bins"]["n_z"], 10);
+  EXPECT_DOUBLE_EQ(f["bins"]["dr"].get<double>(), 0.25);
+  EXPECT_GT(f["max_mach"]["value"].get<double>(), 0.0);
+  const std::string dir = ::testing::TempDir() + "run_output_coupled";
+  std::filesystem::remove_all(dir);
+  io::write_run_directory(dir, s, r);
+  for (const char* name : {"flow_field.vti", "flow_field.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + name)) << name;
+  std::filesystem::remove_all(dir);
+}
