@@ -2,8 +2,9 @@
 """Plots a run directory: DIR/profile.png (velocity profile with error bars against the SRD-theory
 Poiseuille profile, and the density profile), DIR/timeseries.png (temperature and mean velocity),
 and where the run has them DIR/membrane.png (shape descriptors and velocities over time, from
-membrane_timeseries.csv) and DIR/flow_field.png (the flow in the vesicle's frame, the paper's
-Fig. 5, from flow_field.csv).
+membrane_timeseries.csv or, for a coupled run, coupled_timeseries.csv), DIR/flow_field.png (the
+flow in the vesicle's frame as a map, from flow_field.csv) and DIR/flow_profiles.png (the paper's
+Fig. 5: v_z along the capillary for each distance r from the axis).
 
     scripts/plot_run.py runs/default
 """
@@ -33,20 +34,26 @@ def read_csv(path):
     return out
 
 
-# Shape descriptors and velocities drawn over time, each where membrane_timeseries.csv has it.
-MEMBRANE_PANELS = [("reduced_volume", "$V^*$"), ("asphericity", "asphericity"),
-                   ("lmax", "$l_{max}$"), ("rmax", "$r_{max}$"), ("ldmp", "$l_{dmp}$"),
-                   ("vves", "$v_{ves}$"), ("bending_energy", "$E_b$")]
+# Shape descriptors and velocities drawn over time, each panel where the time series has its
+# columns (several columns share a panel).
+MEMBRANE_PANELS = [(("reduced_volume",), "$V^*$"), (("asphericity",), "asphericity"),
+                   (("lmax", "rmax", "ldmp"), "$l_{max}$, $r_{max}$, $l_{dmp}$"),
+                   (("h_front", "h_rear"), "mean curvature"),
+                   (("vves", "vsol"), "$v_{ves}$, $v_{sol}$"), (("bending_energy",), "$E_b$")]
 
 
-def plot_membrane(run_dir, title):
-    m = read_csv(os.path.join(run_dir, "membrane_timeseries.csv"))
-    panels = [(k, label) for k, label in MEMBRANE_PANELS if k in m]
+def plot_membrane(run_dir, series, title):
+    m = read_csv(os.path.join(run_dir, series))
+    panels = [([k for k in keys if k in m], label) for keys, label in MEMBRANE_PANELS]
+    panels = [(keys, label) for keys, label in panels if keys]
     if not panels:
         return
     fig, ax = plt.subplots(len(panels), 1, figsize=(6, 1.6 * len(panels) + 1), sharex=True, squeeze=False)
-    for a, (k, label) in zip(ax[:, 0], panels):
-        a.plot(m["time"], m[k], lw=0.8)
+    for a, (keys, label) in zip(ax[:, 0], panels):
+        for k in keys:
+            a.plot(m["time"], m[k], lw=0.8, label=k)
+        if len(keys) > 1:
+            a.legend(fontsize=7)
         a.set_ylabel(label)
     ax[-1, 0].set_xlabel("time")
     fig.suptitle(title)
@@ -65,7 +72,9 @@ def plot_flow_field(run_dir, title):
     fig, ax = plt.subplots(figsize=(5, 7))
     lim = np.max(np.abs(vz)) or 1.0
     im = ax.pcolormesh(rr, z, mirror(vz, 1), cmap="RdBu_r", vmin=-lim, vmax=lim, shading="nearest")
-    ax.contour(rr, z, mirror(rho, 1), levels=[0.5 * np.median(rho[rho > 0])], colors="k", linewidths=0.8)
+    if "membrane_vertices" in f:  # where the membrane's vertices were
+        mem = np.reshape(f["membrane_vertices"], shape)
+        ax.contour(rr, z, mirror(mem, 1), levels=[0.05 * mem.max()], colors="k", linewidths=0.8)
     step = max(1, len(r) // 8)
     ax.quiver(rr[::step], z[::step], mirror(vr, -1)[::step, ::step], mirror(vz, 1)[::step, ::step], scale_units="xy")
     fig.colorbar(im, ax=ax, label="$v_z - v_{ves}$")
@@ -73,9 +82,29 @@ def plot_flow_field(run_dir, title):
     ax.set_ylabel("$z - z_{ves}$")
     ax.set_ylim(max(z.min(), -20), min(z.max(), 20))  # the vesicle and its wake, as in the paper
     ax.set_aspect("equal")
-    ax.set_title(title + "\n(contour: half the bulk density)", fontsize=9)
+    ax.set_title(title + "\n(contour: the membrane)", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "flow_field.png"), dpi=120)
+
+
+def plot_flow_profiles(run_dir, summary):
+    """The paper's Fig. 5: lab-frame v_z along the capillary (zeta = z - z_ves) for each r bin."""
+    f = read_csv(os.path.join(run_dir, "flow_field.csv"))
+    r, z = np.unique(f["r"]), np.unique(f["zeta"])
+    vz = np.reshape(f["v_z"], (len(z), len(r)))
+    vves = summary.get("capillary", {}).get("vves", {}).get("value", 0.0)
+    rcap = summary.get("capillary", {}).get("Rcap", r.max() + (r[1] - r[0]) / 2)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    colours = plt.cm.viridis(np.linspace(0, 1, len(r)))
+    for k in range(len(r)):
+        ax.plot(z, vz[:, k] + vves, color=colours[k], lw=0.9, label=f"r/R = {r[k] / rcap:.3f}" if k % 3 == 0 else None)
+    ax.axhline(vves, color="k", ls=":", lw=0.8, label="$v_{ves}$")
+    ax.set_xlabel("$z - z_{ves}$")
+    ax.set_ylabel("$v_z$")
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(summary["scene"] + ": $v_z$ along the capillary at each r (Fig. 5)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "flow_profiles.png"), dpi=120)
 
 
 def main(run_dir):
@@ -113,10 +142,13 @@ def main(run_dir):
         ax[1].set_xlabel(q)
         fig.tight_layout()
         fig.savefig(os.path.join(run_dir, "profile.png"), dpi=120)
-    if os.path.exists(os.path.join(run_dir, "membrane_timeseries.csv")):
-        plot_membrane(run_dir, summary["scene"])
+    for series in ("coupled_timeseries.csv", "membrane_timeseries.csv"):
+        if os.path.exists(os.path.join(run_dir, series)):
+            plot_membrane(run_dir, series, summary["scene"])
+            break
     if os.path.exists(os.path.join(run_dir, "flow_field.csv")):
         plot_flow_field(run_dir, summary["scene"])
+        plot_flow_profiles(run_dir, summary)
     return 0
 
 

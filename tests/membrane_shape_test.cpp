@@ -206,6 +206,31 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   EXPECT_EQ(flow(moved(stretched(2.0), 90, 1, -2)).flow_class, "slipper");
 }
 
+// The normals the snapshots carry point outwards: on a sphere about the origin n . x ~ |x| for
+// every vertex and every triangle (its centroid), unit length; a flipped triangle is seen.
+TEST(MembraneVtp, NormalsPointOutwards) {
+  MembraneMesh m = make_sphere_mesh(50, 2.0);
+  auto check = [](const MembraneMesh& mesh) {
+    const MeshNormals n = outward_normals(mesh);
+    int inward = 0;
+    for (size_t i = 0; i < mesh.x.size(); ++i) {
+      const auto& x = mesh.x[i];
+      EXPECT_NEAR(std::hypot(n.vertex[i][0], n.vertex[i][1], n.vertex[i][2]), 1.0, 1e-12);
+      inward += n.vertex[i][0] * x[0] + n.vertex[i][1] * x[1] + n.vertex[i][2] * x[2] < 0.9 * 2.0;
+    }
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      double c[3] = {0, 0, 0};
+      for (int k : mesh.triangles[t])
+        for (int d = 0; d < 3; ++d) c[d] += mesh.x[k][d] / 3;
+      inward += n.triangle[t][0] * c[0] + n.triangle[t][1] * c[1] + n.triangle[t][2] * c[2] < 0;
+    }
+    return inward;
+  };
+  EXPECT_EQ(check(m), 0);
+  std::swap(m.triangles[0][1], m.triangles[0][2]);
+  EXPECT_GE(check(m), 1);
+}
+
 TEST(MembraneVtp, WritesParaViewPolyData) {
   const MembraneMesh m = make_sphere_mesh(50, 2.0);
   const std::string path = ::testing::TempDir() + "membrane_test.vtp";
@@ -218,6 +243,8 @@ TEST(MembraneVtp, WritesParaViewPolyData) {
   EXPECT_NE(text.find("NumberOfPoints=\"50\" NumberOfPolys=\"96\""), std::string::npos);
   EXPECT_NE(text.find("Name=\"mean_curvature\""), std::string::npos);
   EXPECT_NE(text.find("Name=\"area\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"Normals\" NumberOfComponents=\"3\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"outward_normal\" NumberOfComponents=\"3\""), std::string::npos);
   EXPECT_NE(text.find("</VTKFile>"), std::string::npos);
   EXPECT_FALSE(std::ifstream(path + ".tmp").good());
   std::remove(path.c_str());

@@ -7,7 +7,7 @@ namespace mpcflow::analysis {
 FlowFieldMap flow_field_map(const std::vector<std::array<double, 3>>& sums, int n_r, int n_z, double dr, double dz,
                             double lz, double n_samples, double v_frame) {
   if (sums.size() != size_t(n_r) * size_t(n_z)) throw std::invalid_argument("flow_field_map: sums are not n_r x n_z bins");
-  FlowFieldMap m{n_r, n_z, dr, dz, lz, {}, {}, {}, {}};
+  FlowFieldMap m{n_r, n_z, dr, dz, lz, {}, {}, {}, {}, {}};
   for (int iz = 0; iz < n_z; ++iz)
     for (int ir = 0; ir < n_r; ++ir) {
       const auto& s = sums[size_t(iz) * n_r + ir];

@@ -12,6 +12,7 @@ struct FlowFieldMap {
   double dr = 0, dz = 0, lz = 0;  // zeta runs over [-lz/2, -lz/2 + n_z dz)
   std::vector<double> density, v_r, v_z;  // row iz * n_r + ir; velocities 0 in empty bins
   std::vector<double> count;                 // particles binned, summed over the samples
+  std::vector<double> membrane;              // optional: membrane vertices per sample in the bin
 };
 // sums[k] = {count, sum v_r, sum v_z} accumulated over n_samples samples.
 FlowFieldMap flow_field_map(const std::vector<std::array<double, 3>>& sums, int n_r, int n_z, double dr, double dz,

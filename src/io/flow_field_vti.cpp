@@ -20,6 +20,7 @@ void write_flow_field_vti(const std::string& path, const analysis::FlowFieldMap&
   array("density", m.density);
   array("v_r", m.v_r);
   array("v_z", m.v_z);
+  if (!m.membrane.empty()) array("membrane_vertices", m.membrane);
   os << "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (size_t k = 0; k < m.v_r.size(); ++k) os << m.v_r[k] << ' ' << m.v_z[k] << " 0\n";
   os << "</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n";
@@ -28,12 +29,15 @@ void write_flow_field_vti(const std::string& path, const analysis::FlowFieldMap&
 
 std::string flow_field_csv(const analysis::FlowFieldMap& m) {
   std::ostringstream os;
-  os << std::setprecision(9) << "r,zeta,density,v_r,v_z\n";
+  const bool mem = !m.membrane.empty();
+  os << std::setprecision(9) << "r,zeta,density,v_r,v_z" << (mem ? ",membrane_vertices\n" : "\n");
   for (int iz = 0; iz < m.n_z; ++iz)
     for (int ir = 0; ir < m.n_r; ++ir) {
       const size_t k = size_t(iz) * m.n_r + ir;
       os << (ir + 0.5) * m.dr << ',' << (iz + 0.5) * m.dz - 0.5 * m.lz << ',' << m.density[k] << ',' << m.v_r[k] << ','
-         << m.v_z[k] << '\n';
+         << m.v_z[k];
+      if (mem) os << ',' << m.membrane[k];
+      os << '\n';
     }
   return os.str();
 }

@@ -68,6 +68,7 @@ MembraneMesh read_membrane_vtp(const std::string& path) {
   std::stringstream ss;
   ss << is.rdbuf();
   const std::string text = ss.str();
+  if (text.find("</VTKFile>") == std::string::npos) throw std::runtime_error(path + ": truncated (no </VTKFile>)");
   const auto x = data_array(text, "NumberOfComponents=\"3\"", path);
   const auto conn = data_array(text, "Name=\"connectivity\"", path);
   const auto id = data_array(text, "Name=\"membrane_id\"", path);

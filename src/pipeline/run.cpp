@@ -138,6 +138,7 @@ FieldResult field_result(const Scene& s, const std::vector<std::vector<std::arra
   }
   FieldResult r;
   r.map = analysis::flow_field_map(all, g.n_r, g.n_z, g.dr, g.dz, g.lz, n_samples, v_frame);
+  for (const auto& m : all_m) r.map.membrane.push_back(m[0] / n_samples);
   const auto x = analysis::field_extremes(analysis::flow_field_map(all, g.n_r, g.n_z, g.dr, g.dz, g.lz, n_samples, 0.0),
                                           all_m, rho0, s.solvent.kT, cs);
   r.max_mach = {x.max_mach, analysis::mean_and_error(mach_b).error};
