@@ -26,7 +26,7 @@ std::vector<analysis::ProfileBin> to_fit_bins(const std::vector<std::array<doubl
   return bins;
 }
 
-// Block averages of named series; names_ and rows as RunLoop keeps them.
+// One series per name from the rows RunLoop keeps (one value per name per sample).
 class NamedSeries {
  public:
   NamedSeries(const std::vector<std::string>& names, const std::vector<double>& rows) : names_(names), rows_(rows) {}
@@ -50,7 +50,7 @@ class NamedSeries {
 
 const char* const kMembraneScalars[] = {"area", "volume", "reduced_volume", "asphericity", "bending_energy"};
 
-// The most frequent value of each label over the samples, and each value's fraction.
+// The most frequent value of one label (a column of the rows) and the fraction of samples of each value.
 struct LabelCount {
   std::string most;
   std::vector<std::pair<std::string, double>> fractions;
