@@ -56,7 +56,7 @@ target_link_libraries(mpcflow_lib PUBLIC mpcflow_kernels Eigen3::Eigen tomlplusp
                                          nlohmann_json::nlohmann_json)
 
 # The default scene is compiled into the program, so `mpcflow run` works from any directory.
-set(MPCFLOW_DEFAULT_SCENE_FILE ${PROJECT_SOURCE_DIR}/configs/poiseuille_cylinder.toml)
+set(MPCFLOW_DEFAULT_SCENE_FILE ${PROJECT_SOURCE_DIR}/configs/rbc_capillary_default.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MPCFLOW_DEFAULT_SCENE_FILE})
 file(READ ${MPCFLOW_DEFAULT_SCENE_FILE} MPCFLOW_DEFAULT_SCENE)
 configure_file(src/cli/default_scene.hpp.in ${PROJECT_BINARY_DIR}/generated/default_scene.hpp @ONLY)

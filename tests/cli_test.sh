@@ -18,8 +18,25 @@ check "--help shows mpcflow's help, not Kokkos' option list" bash -c "! grep -q 
 "$exe" run --help >"$tmp/runhelp" 2>&1
 check "run --help explains --set" grep -q -- "--set" "$tmp/runhelp"
 
-"$exe" run --out "$tmp/default" --steps 20 --set run.warmup=0 --set box.lz=4 -q
-check "default scene (no file) runs" grep -q '"poiseuille_cylinder"' "$tmp/default/summary.json"
+# The default scene (no file): the RBC in the capillary, here with a short relaxation and 10 steps.
+"$exe" run --out "$tmp/default" --steps 10 --set run.warmup=0 --set run.sample_every=5 --set run.blocks=2 \
+  --set membrane.relax_steps=50 2>"$tmp/default.err"
+check "default scene (no file) runs" grep -q '"rbc_capillary_default"' "$tmp/default/summary.json"
+check "default scene prints the shape class it found" grep -q "membrane 0: shape class [a-z]" "$tmp/default.err"
+check "default scene prints its flow (g = 8 * 150 / (10 * 8^4))" grep -q "flow: solvent.gravity = 0.0292969, .*vm tau/Rcap = 150)" "$tmp/default.err"
+check "default scene records the derived gravity" bash -c "grep -q '\"vm_tau_over_Rcap_input\": 150' '$tmp/default/summary.json' && grep -q '# derived by mpcflow: solvent.gravity = 0.029296875' '$tmp/default/scene.toml'"
+
+# The capillary scenes validate with their derived flows (vm tau/Rcap -> g = 8 x kBT / (rho Rcap^4)).
+for s in fluid_vesicle_capillary:41:0.00800781 rbc_capillary:52:0.0101563 rbc_slipper:80:0.015625 rbc_parachute:218:0.0425781; do
+  IFS=: read -r name x g <<<"$s"
+  "$exe" check "$src/configs/$name.toml" >"$tmp/check_$name" 2>&1
+  check "$name.toml is valid with gravity $g (vm tau/Rcap = $x)" grep -q "flow: solvent.gravity = $g, .*vm tau/Rcap = $x)" "$tmp/check_$name"
+done
+check "rbc_parachute.toml warns of its Mach number 0.26" grep -q "warning (mach): Mach number 0.262" "$tmp/check_rbc_parachute"
+"$exe" run "$src/configs/rbc_capillary.toml" --set solvent.gravity=0.01 --out "$tmp/bad_both" 2>"$tmp/err_both"
+check "gravity and vm_tau_over_rcap together exit 2 naming both" bash -c "test $? -eq 2 && grep -q \"'solvent.gravity' = 0.01 and 'solvent.vm_tau_over_rcap' = 52\" '$tmp/err_both'"
+"$exe" check "$src/configs/poiseuille_slit.toml" --set solvent.vm_tau_over_rcap=41 2>"$tmp/err_slit"
+check "vm_tau_over_rcap in a slit exits 2 naming the cylinder" bash -c "test $? -eq 2 && grep -q 'vm_tau_over_rcap.*needs wall.type = \"cylinder\"' '$tmp/err_slit'"
 
 "$exe" run "$src/configs/bulk_equilibrium.toml" --out "$tmp/bulk" --steps 100 --set run.warmup=10 -q
 check "bulk run exits 0" test $? -eq 0
@@ -89,7 +106,7 @@ check "--steps -5 names run.steps and the range, briefly" bash -c "grep -q \"run
 check "wall.radius=0.5 exits 2 (was an uncaught exception, 134)" test $? -eq 2
 check "error names wall.radius" grep -q "wall.radius' = 0.5" "$tmp/err9"
 check "bad input writes no directory" test ! -e "$tmp/bad9"
-"$exe" run --set box.lx=1000 --set box.ly=1000 --set box.lz=2000 --set solvent.density=1 --set wall.type=none --out "$tmp/bad10" 2>"$tmp/err10"
+"$exe" run "$src/configs/poiseuille_cylinder.toml" --set box.lx=1000 --set box.ly=1000 --set box.lz=2000 --set solvent.density=1 --set wall.type=none --out "$tmp/bad10" 2>"$tmp/err10"
 check "a scene larger than the memory exits 2 with the estimate" bash -c "test $? -eq 2 && grep -q 'needs about .* GiB' '$tmp/err10'"
 
 # Run directories: an existing non-empty --out is refused unless --overwrite; a file is refused;
@@ -102,7 +119,7 @@ check "non-empty --out message suggests --overwrite" grep -q -- "--overwrite" "$
 check "the earlier run is untouched" grep -q "bulk_equilibrium" "$tmp/bulk/scene.toml"
 "$exe" run "$src/configs/poiseuille_cylinder.toml" "${tiny[@]}" --steps 4 --out "$tmp/bulk" --overwrite -q
 check "--overwrite replaces it" grep -q "poiseuille_cylinder" "$tmp/bulk/scene.toml"
-"$exe" run "${tiny[@]}" --steps 4 --out "$tmp/help" -q 2>/dev/null
+"$exe" run "$src/configs/poiseuille_cylinder.toml" "${tiny[@]}" --steps 4 --out "$tmp/help" -q 2>/dev/null
 check "--out naming a file exits 2" test $? -eq 2
 SECONDS=0
 "$exe" run "$src/configs/poiseuille_cylinder.toml" --steps 40000 --out /proc/mpcflow-test/run -q 2>"$tmp/err12"

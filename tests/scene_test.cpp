@@ -2,6 +2,12 @@
 // what is allowed.
 #include <gtest/gtest.h>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
+#include "src/pipeline/pipeline.hpp"
+#include "src/scene/flow_drive.hpp"
+#include "src/scene/membrane_relax.hpp"
+#include "src/scene/membrane_start.hpp"
 #include "src/scene/scene.hpp"
 
 using namespace mpcflow;
@@ -77,5 +83,139 @@ TEST(Scene, FromAnotherStateKeepsTheSystem) {
     } catch (const SceneError& e) {
       EXPECT_NE(std::string(e.what()).find(std::string(k).substr(0, std::string(k).find('='))), std::string::npos) << e.what();
     }
+  }
+}
+
+// solvent.vm_tau_over_rcap: vm = x Rcap / tau, tau = eta0 Rcap^3 / kBT, and Poiseuille
+// g = 8 eta0 vm / (rho Rcap^2) combine to g = 8 x kBT / (rho Rcap^4), free of eta0: at x = 52,
+// rho = 10, Rcap = 8, g = 416 / 40960 = 0.01015625 (the paper's RBC at 52). Round-off only: 1e-12.
+TEST(Scene, MeanVelocitySetsGravityThroughPoiseuille) {
+  const Scene s = load_scene("", {"solvent.vm_tau_over_rcap=52"}, base);
+  EXPECT_NEAR(s.solvent.gravity, 8.0 * 52 / (10 * std::pow(8.0, 4)), 1e-12);
+  ASSERT_TRUE(s.solvent.vm_tau_over_rcap.has_value());
+  EXPECT_EQ(*s.solvent.vm_tau_over_rcap, 52.0);
+  const FlowDrive d = capillary_drive(s);
+  EXPECT_NEAR(d.vm_tau_over_rcap, 52.0, 1e-9);
+  EXPECT_NEAR(d.transit_steps, 8 / d.vm / 0.025, 1e-6);
+  EXPECT_NEAR(d.mach, 2 * d.vm / std::sqrt(5.0 / 3.0), 1e-12);
+  // recorded: the summary's flow_drive block and a comment in the scene text, which a resume
+  // (the checkpoint's scene text parsed again) reads back to the same gravity
+  const auto j = flow_drive_json(s);
+  EXPECT_EQ(j.at("source"), "solvent.vm_tau_over_rcap");
+  EXPECT_EQ(j.at("vm_tau_over_Rcap_input"), 52.0);
+  EXPECT_EQ(j.at("gravity"), s.solvent.gravity);
+  EXPECT_NE(s.toml.find("# derived by mpcflow: solvent.gravity = 0.01015625"), std::string::npos) << s.toml;
+  EXPECT_EQ(load_scene("", {}, s.toml).solvent.gravity, s.solvent.gravity);
+  // a gravity-driven cylinder scene records its drive too, without the input value
+  const auto jg = flow_drive_json(load_scene("", {"solvent.gravity=0.01"}, base));
+  EXPECT_EQ(jg.at("source"), "solvent.gravity");
+  EXPECT_FALSE(jg.contains("vm_tau_over_Rcap_input"));
+}
+TEST(Scene, MeanVelocityAndGravityExcludeEachOther) {
+  const std::string msg = [] {
+    try {
+      load_scene("", {"solvent.gravity=0.01", "solvent.vm_tau_over_rcap=52"}, base);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  ASSERT_FALSE(msg.empty()) << "both keys accepted";
+  for (const char* part : {"solvent.gravity", "0.01", "solvent.vm_tau_over_rcap", "52", "one of them"})
+    EXPECT_NE(msg.find(part), std::string::npos) << msg;
+}
+TEST(Scene, MeanVelocityNeedsTheCylinder) {
+  try {
+    load_scene("", {"wall.type=slit", "wall.width=12", "solvent.vm_tau_over_rcap=41"}, base);
+    FAIL() << "accepted in a slit";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    for (const char* part : {"solvent.vm_tau_over_rcap", "41", "\"cylinder\"", "\"slit\""}) EXPECT_NE(msg.find(part), std::string::npos) << msg;
+  }
+  // the derived body force keeps the gravity range: x = 1e4 at Rcap = 1 would need g = 8000
+  try {
+    load_scene("", {"wall.radius=1", "box.lx=4", "box.ly=4", "solvent.vm_tau_over_rcap=1e4"}, base);
+    FAIL() << "a body force of 8000 accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("|solvent.gravity| <= 10"), std::string::npos) << e.what();
+  }
+}
+
+namespace {
+// A 162-vertex vesicle (mean bond ~1 at area 140) in a capillary of radius 6: the sphere's
+// volume 155.8 is ramped to 110 (V* = 0.71) over the first 600 relaxation steps.
+const char* small_coupled = R"(
+[run]
+seed = 7
+[box]
+lx = 14
+ly = 14
+lz = 12
+[solvent]
+density = 5
+[wall]
+type = "cylinder"
+radius = 6
+[membrane]
+vertices = 162
+area = 140
+volume = 110
+initial_shape = "sphere"
+volume_ramp_steps = 600
+)";
+double mesh_volume(const MembraneMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles) {
+    const auto &a = m.x[t[0]], &b = m.x[t[1]], &c = m.x[t[2]];
+    v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  return v;
+}
+}  // namespace
+
+// membrane.relax_steps: the coupled scene's membrane first runs the standalone dynamics of a
+// [membrane]-only scene (Langevin, membrane_relaxation's step and friction, RNG key run.seed +
+// 2^62), bit for bit; the coupled pipeline then starts from that mesh. Checked: the relaxed
+// mesh equals the standalone pipeline's after the same steps (so it is repeatable), it deflated
+// from the sphere (155.8) most of the way to the target 110 (the ramp ends at step 600 of 1000;
+// the soft k_V = 1 constraint leaves the small vesicle a few a^3 above its target, so only "most
+// of the way" is asserted), and the coupled pipeline's vertices are its placed copy.
+TEST(Scene, PreRelaxationIsTheStandaloneDynamicsBeforeTheCoupledRun) {
+  const int steps = 1000;
+  const Scene unrelaxed = load_scene("", {}, small_coupled);
+  EXPECT_NEAR(mesh_volume(coupled_initial_mesh(unrelaxed)), 155.8, 1.5);  // the sphere mesh lies a little inside its sphere
+  const Scene s = load_scene("", {"membrane.relax_steps=" + std::to_string(steps), "run.seed=0"}, small_coupled);
+  const MembraneMesh start = membrane_initial_mesh(s.membrane);
+  const MembraneMesh relaxed = relax_membrane(start, s.membrane, s.solvent.kT, s.run.seed, steps);
+  EXPECT_LT(mesh_volume(relaxed), 110.0 + 0.25 * (155.8 - 110.0));
+
+  std::ostringstream alone;
+  alone << "[run]\nseed = " << (uint64_t(1) << 62) << "\n[membrane]\nvertices = 162\narea = 140\nvolume = 110\n"
+        << "initial_shape = \"sphere\"\nvolume_ramp_steps = 600\nfriction = " << membrane_relaxation(start).friction
+        << "\ndt = " << std::setprecision(17) << membrane_relaxation(start).dt << "\n";
+  const Scene standalone = load_scene("", {}, alone.str());
+  auto pipe = make_serial_pipeline(standalone);
+  for (int step = 0; step < steps; ++step) pipe->advance(uint32_t(step));
+  const std::vector<double> xv = pipe->positions_and_velocities();  // per vertex x, vx, y, vy, z, vz
+  ASSERT_EQ(xv.size(), 6 * relaxed.x.size());
+  for (size_t i = 0; i < relaxed.x.size(); ++i)
+    for (int d = 0; d < 3; ++d) ASSERT_EQ(xv[6 * i + 2 * d], relaxed.x[i][d]) << "vertex " << i;
+
+  const MembraneMesh placed = coupled_initial_mesh(s);
+  double cz = 0;
+  for (const auto& p : placed.x) cz += p[2] / placed.x.size();
+  EXPECT_NEAR(cz, 6.0, 1e-9);  // on the axis at the box centre
+  auto coupled = make_serial_pipeline(s);
+  const std::vector<double> all = coupled->positions_and_velocities();  // solvent, then vertices
+  const size_t first = all.size() - 6 * placed.x.size();
+  for (size_t i = 0; i < placed.x.size(); ++i)
+    for (int d = 0; d < 3; ++d) ASSERT_EQ(all[first + 6 * i + 2 * d], placed.x[i][d]) << "vertex " << i;
+}
+TEST(Scene, RelaxStepsOnlyInACoupledScene) {
+  try {
+    load_scene("", {"membrane.relax_steps=100"}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");
+    FAIL() << "relax_steps accepted in a standalone scene";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("membrane.relax_steps' = 100"), std::string::npos) << e.what();
   }
 }

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include "default_scene.hpp"
@@ -14,6 +15,7 @@
 #include "src/pipeline/openmp_defaults.hpp"
 #include "src/pipeline/run.hpp"
 #include "src/pipeline/run_checkpoint.hpp"
+#include "src/scene/flow_drive.hpp"
 #include "src/scene/memory_estimate.hpp"
 #include "src/scene/scene.hpp"
 #include "src/scene/scene_warnings.hpp"
@@ -63,6 +65,16 @@ int fail(int status, const std::string& what) {
   return status;
 }
 
+// The capillary's drive in the paper's units (flow_drive.hpp); "" without a driven cylinder.
+std::string flow_line(const mpcflow::Scene& scene) {
+  if (!scene.solvent_enabled || scene.wall.type != "cylinder" || scene.solvent.gravity == 0) return "";
+  const auto d = mpcflow::capillary_drive(scene);
+  std::ostringstream o;
+  o << "flow: solvent.gravity = " << scene.solvent.gravity << ", Poiseuille vm = " << d.vm << " (vm tau/Rcap = " << d.vm_tau_over_rcap
+    << "), Mach of 2 vm = " << d.mach << ", transit Rcap/vm = " << std::llround(d.transit_steps) << " steps";
+  return o.str();
+}
+
 void describe(const mpcflow::Scene& scene, const std::string& how) {
   const auto th = mpcflow::analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,
                                                 scene.solvent.alpha_deg * M_PI / 180.0);
@@ -75,6 +87,10 @@ void describe(const mpcflow::Scene& scene, const std::string& how) {
             << Kokkos::DefaultExecutionSpace::name() << " x" << Kokkos::DefaultExecutionSpace().concurrency();
   if (!scene.membrane.enabled) std::cerr << "; SRD theory eta = " << th.eta;
   std::cerr << "\n";
+  if (const std::string f = flow_line(scene); !f.empty()) std::cerr << "[mpcflow] " << f << "\n";
+  if (scene.coupled() && scene.membrane.relax_steps > 0)
+    std::cerr << "[mpcflow] membrane: " << scene.membrane.relax_steps
+              << " steps of standalone relaxation (membrane.relax_steps) before the solvent is added\n";
 }
 
 // The scene to run and, for --resume/--from, the checkpoint it continues; nullopt after a
@@ -198,7 +214,11 @@ int run_command(RunOptions o) {
     if (scene.flow())
       std::cerr << "; eta = " << result.viscosity.value << " +- " << result.viscosity.error << " (theory "
                 << result.eta_theory << "), slip/centre = " << result.slip_velocity.value / result.centre_velocity.value;
-    std::cerr << "\n[mpcflow] results in " << o.out << "/\n";
+    std::cerr << "\n";
+    for (size_t m = 0; m < result.membranes.size(); ++m)
+      std::cerr << "[mpcflow] membrane " << m << ": shape class " << result.membranes[m].shape_class << " (most frequent over "
+                << "the sampled steps), reduced volume " << result.membranes[m].reduced_volume.value << "\n";
+    std::cerr << "[mpcflow] results in " << o.out << "/\n";
   }
   return success;
 }
@@ -212,6 +232,7 @@ int check_command(const std::string& scene_path, const std::vector<std::string>&
     std::cout << "scene '" << s.run.name << "' is valid: " << s.n_particles() << " particles, "
               << int64_t(s.box.nx()) * s.box.ny() * s.box.nz() << " cells; eta = " << th.eta << " (kin " << th.eta_kin
               << ", col " << th.eta_col << "), D = " << th.diffusion << "\n";
+    if (const std::string f = flow_line(s); !f.empty()) std::cout << f << "\n";
     for (const auto& w : scene_warnings(s)) std::cout << "warning (" << w.id << "): " << w.message << "\n";
     return success;
   } catch (const SceneError& e) {
@@ -237,7 +258,8 @@ int main(int argc, char** argv) {
   RunOptions o;
   auto* run = app.add_subcommand("run", "Run a scene into the run directory DIR: scene.toml, summary.json, timeseries.csv,\n"
                                         "profile.csv, checkpoint (every run.checkpoint_every steps, at the end and on SIGINT/SIGTERM).\n"
-                                        "Without SCENE, runs the default scene (configs/poiseuille_cylinder.toml).");
+                                        "Without SCENE, runs the default scene (configs/rbc_capillary_default.toml: a red blood cell in\n"
+                                        "the capillary, a few minutes on 2 cores).");
   run->add_option("scene", o.scene, "scene file (TOML)")->check(CLI::ExistingFile);
   run->add_option("--out,-o", o.out, "run directory: must not exist or be empty (see --overwrite)")->type_name("DIR")->capture_default_str();
   run->add_flag("--overwrite", o.overwrite, "write into a non-empty --out, replacing files of the same names");

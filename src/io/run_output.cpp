@@ -8,6 +8,7 @@
 #include <Kokkos_Core.hpp>
 #include "src/analysis/bending_calibration.hpp"
 #include "src/io/atomic_file.hpp"
+#include "src/scene/flow_drive.hpp"
 
 namespace mpcflow::io {
 namespace {
@@ -34,6 +35,7 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
   j["temperature"] = est(r.temperature);
   j["temperature"]["target"] = s.solvent.kT;
   j["viscosity_theory"] = {{"eta", r.eta_theory}, {"eta_kin", r.eta_kin_theory}, {"eta_col", r.eta_col_theory}};
+  if (const auto drive = flow_drive_json(s); !drive.is_null()) j["flow_drive"] = drive;
   for (size_t m = 0; m < r.membranes.size(); ++m) {
     const MembraneResult& x = r.membranes[m];
     nlohmann::json o = {{"area", est(x.area)},         {"volume", est(x.volume)},

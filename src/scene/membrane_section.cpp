@@ -36,6 +36,7 @@ void parse_membrane_section(TomlReader& in, MembraneSection& m) {
   m.max_degree = int(in.integer("membrane.max_degree", m.max_degree, 6, 16));
   m.network_step = int(in.integer("membrane.network_step", m.network_step, 0, 1000000000));
   m.snapshot_every = int(in.integer("membrane.snapshot_every", m.snapshot_every, 0, 1000000000));
+  m.relax_steps = int(in.integer("membrane.relax_steps", m.relax_steps, 0, 10000000));
   if (!(m.l_min < m.l_c1 && m.l_c1 < m.l_c0 && m.l_c0 < m.l_max)) {
     std::ostringstream os;
     os << "scene keys membrane.l_min < l_c1 < l_c0 < l_max must increase; got " << m.l_min << ", " << m.l_c1 << ", "

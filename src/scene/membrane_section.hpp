@@ -24,6 +24,7 @@ struct MembraneSection {
   int substeps = 1, flip_every = 1, min_degree = 3, max_degree = 9;
   int snapshot_every = 0;  // .vtp every so many steps (0: first and last only)
   int network_step = 0;    // rbc: step at which the current bonds become the spring network
+  int relax_steps = 0;     // coupled: standalone relaxation of the start mesh before the run
 };
 
 // Reads membrane.* (only when the section is present) and checks the relations between keys.

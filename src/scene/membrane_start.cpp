@@ -3,6 +3,7 @@
 #include <cmath>
 #include "src/analysis/membrane_placement.hpp"
 #include "src/io/membrane_vtp.hpp"
+#include "src/scene/membrane_relax.hpp"
 
 namespace mpcflow {
 MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
@@ -12,8 +13,8 @@ MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
   return mesh;
 }
 
-MembraneMesh coupled_initial_mesh(const Scene& s) {
-  const MembraneMesh one = membrane_initial_mesh(s.membrane);
+namespace {
+MembraneMesh placed_train(const Scene& s, const MembraneMesh& one) {
   const double cx = s.box.lx / 2, cy = s.box.ly / 2;
   const MembraneMesh placed = place_coaxial(one, 0, {cx, cy, s.box.lz / 2});
   double r_max = 0, z_lo = 1e300, z_hi = -1e300;
@@ -23,10 +24,14 @@ MembraneMesh coupled_initial_mesh(const Scene& s) {
     z_hi = std::max(z_hi, p[2]);
   }
   const int n = s.membrane.count;
-  if (s.wall.type == "cylinder" && r_max > s.wall.radius - s.box.cell)
+  // clearance a/4 from a cylinder wall: the paper's coaxial discocyte (R0 / Rcap = 0.71) reaches
+  // r = 7.3-7.5 a in Rcap = 8 a (its rim fluctuates by ~0.1 a), so one cell would exclude the
+  // paper's start; a/4 keeps 2.5 times the rim's fluctuation off the wall
+  const double clearance = 0.25 * s.box.cell;
+  if (s.wall.type == "cylinder" && r_max > s.wall.radius - clearance)
     throw SceneError("scene key 'wall.radius' = " + std::to_string(s.wall.radius) + ": the membrane reaches r = " +
-                     std::to_string(r_max) + " from the axis; allowed: radius >= " + std::to_string(r_max + s.box.cell) +
-                     " (one box.cell clearance)");
+                     std::to_string(r_max) + " from the axis; allowed: radius >= " + std::to_string(r_max + clearance) +
+                     " (a clearance of box.cell / 4)");
   if (s.wall.type == "slit" && 2 * r_max > s.wall.width - 2 * s.box.cell)
     throw SceneError("scene key 'wall.width' = " + std::to_string(s.wall.width) + ": the membrane is " +
                      std::to_string(2 * r_max) + " wide; allowed: width >= " + std::to_string(2 * r_max + 2 * s.box.cell));
@@ -38,4 +43,13 @@ MembraneMesh coupled_initial_mesh(const Scene& s) {
                      std::to_string(s.box.lz) + "; allowed: length < 0.9 box.lz / count, width < 0.9 box.lx, box.ly");
   return capillary_train(placed, n, cx, cy, s.box.lz);
 }
+}  // namespace
+
+MembraneMesh coupled_initial_mesh(const Scene& s) {
+  const MembraneMesh start = membrane_initial_mesh(s.membrane);
+  if (s.membrane.relax_steps == 0) return placed_train(s, start);
+  return placed_train(s, relax_membrane(start, s.membrane, s.solvent.kT, s.run.seed, s.membrane.relax_steps));
+}
+
+void check_coupled_start(const Scene& s) { placed_train(s, membrane_initial_mesh(s.membrane)); }
 }  // namespace mpcflow

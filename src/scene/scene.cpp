@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include "src/io/membrane_vtp.hpp"
+#include "src/scene/flow_drive.hpp"
 #include "src/scene/membrane_start.hpp"
 #include "src/scene/scene_warnings.hpp"
 #include "src/scene/toml_reader.hpp"
@@ -98,6 +99,30 @@ int64_t Scene::n_particles() const {
   return int64_t(std::llround(solvent.density * fluid_volume() / std::pow(box.cell, 3)));
 }
 
+// solvent.vm_tau_over_rcap: the flow as the paper's mean velocity in units of Rcap / tau, turned
+// into solvent.gravity through Poiseuille flow of the empty cylinder (flow_drive.hpp); the value
+// and the derived gravity are echoed at the end of the scene's TOML text (scene.toml).
+static void parse_mean_velocity(TomlReader& in, Scene& s) {
+  const double x = in.real("solvent.vm_tau_over_rcap", 0, Range::closed(-1e4, 1e4));
+  if (in.has("solvent.gravity"))
+    throw SceneError("scene keys 'solvent.gravity' = " + num(s.solvent.gravity) + " and 'solvent.vm_tau_over_rcap' = " + num(x) +
+                     " are both given; each sets the flow: allowed is one of them");
+  if (s.wall.type != "cylinder")
+    throw SceneError("scene key 'solvent.vm_tau_over_rcap' = " + num(x) + ": the mean velocity in units of Rcap / tau needs wall.type = "
+                     "\"cylinder\" (is \"" + s.wall.type + "\"); allowed: solvent.gravity for this wall");
+  const double g = gravity_for_vm_tau_over_rcap(s, x);
+  if (!(std::fabs(g) <= 10))
+    throw SceneError("scene key 'solvent.vm_tau_over_rcap' = " + num(x) + ": gives solvent.gravity = " + num(g) +
+                     "; allowed: a value that gives |solvent.gravity| <= 10");
+  s.solvent.vm_tau_over_rcap = x;
+  s.solvent.gravity = g;
+  std::ostringstream echo;
+  echo.precision(10);
+  echo << "\n# derived by mpcflow: solvent.gravity = " << g << " from solvent.vm_tau_over_rcap = " << x
+       << " (Poiseuille, eta0 = " << capillary_drive(s).eta0 << ")\n";
+  s.toml += echo.str();
+}
+
 // A coupled scene (membrane in the solvent): the membrane's integration follows the solvent's
 // collision step h (membrane.dt does not apply) and has no Langevin friction (the collisions are
 // its heat bath). Default substeps: h / n_sub <= 0.0084, stable with k_S = 4000 (3 at h = 0.025,
@@ -173,6 +198,7 @@ Scene parse_scene(const toml::table& table) {
       throw SceneError("scene key 'wall.width' = " + num(w.width) + ": the slit needs box.ly >= width + 2 box.cell = " + num(need) +
                        " (box.ly is " + num(b.ly) + ")");
   }
+  if (in.has("solvent.vm_tau_over_rcap")) parse_mean_velocity(in, s);
   s.output.profile_bin = in.real("output.profile_bin", s.output.profile_bin, Range{0.0, 100.0, true, false});
   // one bin per profile_bin across the radius (cylinder) or the box's y (slit, bulk)
   const double span = w.type == "cylinder" ? w.radius : b.ly, bins = span / s.output.profile_bin;
@@ -188,6 +214,9 @@ Scene parse_scene(const toml::table& table) {
   else if (s.membrane.enabled && s.membrane.count != 1)
     throw SceneError("scene key 'membrane.count' = " + std::to_string(s.membrane.count) +
                      ": a standalone membrane scene holds one membrane; allowed: 1 (more in a coupled scene)");
+  else if (s.membrane.enabled && s.membrane.relax_steps != 0)
+    throw SceneError("scene key 'membrane.relax_steps' = " + std::to_string(s.membrane.relax_steps) +
+                     ": a standalone membrane scene is itself the relaxation; allowed: 0 (relax_steps is for a membrane in a [solvent])");
   in.reject_unknown_keys();
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
@@ -236,7 +265,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   for (const auto& o : overrides) apply_override(t, o);
   Scene s = parse_scene(t);
   if (!s.membrane.initial_mesh.empty()) resolve_initial_mesh(s.membrane, path);
-  if (s.coupled()) coupled_initial_mesh(s);  // throws if the membranes do not fit
+  if (s.coupled()) check_coupled_start(s);  // throws if the membranes do not fit
   return s;
 }
 }  // namespace mpcflow

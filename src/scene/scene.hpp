@@ -3,6 +3,7 @@
 // every key with unit, default and allowed range); anything invalid is a SceneError before a
 // single file is written.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 #include <stdexcept>
@@ -34,7 +35,8 @@ struct SolventSection {
   double dt = 0.025;     // collision time step h
   double alpha_deg = 90;
   std::string thermostat = "mbs";  // "mbs" | "none"
-  double gravity = 0.0;  // body force per mass along z
+  double gravity = 0.0;  // body force per mass along z (derived when vm_tau_over_rcap is given)
+  std::optional<double> vm_tau_over_rcap;  // the flow as the paper's mean velocity (flow_drive.hpp)
 };
 struct WallSection {
   std::string type = "none";  // "none" | "cylinder" | "slit"

@@ -51,7 +51,8 @@ std::vector<SceneWarning> scene_warnings(const Scene& s) {
     if (mach > mach_limit)
       out.push_back({"mach", "Mach number " + num(mach) + " of the expected centre velocity " + num(v_centre) +
                                  " (sound speed sqrt(5 kT/3) = " + num(c) + ") is above " + num(mach_limit) +
-                                 ": the fluid is compressed and heated, the viscosity is not that of SRD theory; lower solvent.gravity",
+                                 ": the fluid is compressed and heated, the viscosity is not that of SRD theory; lower " +
+                                 std::string(s.solvent.vm_tau_over_rcap ? "solvent.vm_tau_over_rcap" : "solvent.gravity"),
                      {{"mach", mach}, {"centre_velocity", v_centre}, {"sound_speed", c}, {"limit", mach_limit}}});
     const double tau_steps = slowest_viscous_time(s) / s.solvent.dt;
     if (double(s.run.warmup) < warmup_decay_times * tau_steps)

@@ -1,0 +1,323 @@
+#!/usr/bin/python3
+"""The acceptance runs of issue 9 (Noguchi & Gompper, PNAS 102 (2005) 14159, Figs. 1-2): fluid
+vesicle and RBC (kappa = 20, mu R0^2 / kBT = 110) in the capillary R = 8, L = 80 at the paper's
+mean velocities, each run resumable, then the shape descriptors and capillary observables with
+error bars from summary.json, checked against the acceptance criteria.
+
+  /usr/bin/python3 scripts/capillary_acceptance.py                 # all runs, then the checks
+  /usr/bin/python3 scripts/capillary_acceptance.py --estimate-only # measured steps/s, run times
+  /usr/bin/python3 scripts/capillary_acceptance.py --only rbc218   # the one that fits a session
+  /usr/bin/python3 scripts/capillary_acceptance.py --check-only    # the checks on finished runs
+
+Each run goes to OUT/NAME with checkpoints (run.checkpoint_every of its scene); rerunning the
+script continues an unfinished run (`mpcflow run --resume`) and skips a finished one, so Ctrl-C
+is safe (mpcflow writes its checkpoint and exits 5). Run length: the scene file's warm-up and
+sampled steps (3 and 6 transit times Rcap / vm), or --transits W S transit times for every run.
+Exit status: 0 all criteria met, 1 a criterion failed, 2 a run is missing, unfinished or its
+summary.json lacks a key the checks need (named), 3 a run failed.
+"""
+import argparse
+import json
+import math
+import os
+import pty
+import re
+import select
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# name, scene file, vm tau / Rcap (None: the file's), expected shape classes, optional
+RUNS = [
+    ("fluid41", "fluid_vesicle_capillary.toml", None, {"discocyte"}, False),
+    ("fluid70", "fluid_vesicle_capillary.toml", 70.0, {"prolate"}, False),
+    ("rbc52", "rbc_capillary.toml", None, {"discocyte"}, False),
+    ("rbc80", "rbc_slipper.toml", None, None, True),  # the paper's slipper region: reported, not checked
+    ("rbc218", "rbc_parachute.toml", None, {"parachute"}, False),
+]
+# summary.json keys the checks read (written by mpcflow's capillary and membrane observables)
+CAPILLARY = ["vm", "vves", "vsol", "v0", "HT_over_HD", "dP_over_vm", "vm_tau_over_Rcap"]
+LEAKS = ["count", "bounces", "per_bounce", "per_particle_step"]
+MEMBRANE = ["lmax", "rmax", "ldmp"]
+LEAK_LIMIT = 1e-6  # leaks per bounce (issue 9)
+# the parachute's lmax / (2 rmax) "near 1" (the paper's Fig. 3: ~1 across kappa and mu, lengths
+# fluctuating by 3-4%): within 0.15, four times that fluctuation
+PARACHUTE_ASPECT_TOL = 0.15
+
+
+class MissingKey(Exception):
+    pass
+
+
+def scene_of(name):
+    with open(os.path.join(ROOT, "configs", name), "rb") as f:
+        return tomllib.load(f)
+
+
+def flow_numbers(exe, path, sets):
+    """(transit steps, vm tau/Rcap, Mach) from `mpcflow check`'s flow line (one source of the
+    Poiseuille conversion: src/scene/flow_drive.cpp)."""
+    cmd = [exe, "check", path] + [a for s in sets for a in ("--set", s)]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"capillary_acceptance: {' '.join(cmd)} failed:\n{out.stdout}{out.stderr}")
+    m = re.search(r"vm tau/Rcap = ([-\d.e+]+)\), Mach of 2 vm = ([-\d.e+]+), transit Rcap/vm = (\d+) steps", out.stdout)
+    if not m:
+        sys.exit(f"capillary_acceptance: no flow line in the output of {' '.join(cmd)}:\n{out.stdout}")
+    return int(m.group(3)), float(m.group(1)), float(m.group(2))
+
+
+def plan(args):
+    """The runs to do: name, scene path, --set overrides, total steps, relax steps, transit."""
+    out = []
+    for name, scene_file, vm, classes, optional in RUNS:
+        if args.only and name not in args.only:
+            continue
+        if optional and not args.with_slipper and not (args.only and name in args.only):
+            continue
+        path = os.path.join(ROOT, "configs", scene_file)
+        sc = scene_of(scene_file)
+        sets = [f"run.name=\"{name}\""]
+        if vm is not None:
+            sets.append(f"solvent.vm_tau_over_rcap={vm}")
+        transit, vmt, mach = flow_numbers(args.exe, path, sets)
+        warm, steps = sc["run"]["warmup"], sc["run"]["steps"]
+        if args.transits or vm is not None:
+            w, s = args.transits or (3, 6)
+            block = sc["run"]["sample_every"] * sc["run"]["blocks"]
+            warm = int(round(w * transit / 1000.0)) * 1000
+            steps = max(block, int(round(s * transit / block)) * block)
+            sets += [f"run.warmup={warm}", f"run.steps={steps}"]
+        out.append(dict(name=name, path=path, sets=sets, total=warm + steps, warmup=warm, steps=steps,
+                        relax=sc["membrane"].get("relax_steps", 0), transit=transit, vmt=vmt, mach=mach,
+                        classes=classes, model=sc["membrane"]["model"], dir=os.path.join(args.out, name)))
+    return out
+
+
+def measure_rates(exe, threads):
+    """Coupled steps/s and relaxation steps/s, measured here: a 100-step run of the RBC scene
+    without relaxation, and the same with 1000 relaxation steps (the difference of the process
+    times is the relaxation)."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    times = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for relax in (0, 1000):
+            d = os.path.join(tmp, f"r{relax}")
+            cmd = [exe, "run", os.path.join(ROOT, "configs", "rbc_capillary.toml"), "--out", d, "-q", "--steps", "100",
+                   "--set", "run.warmup=0", "--set", "run.sample_every=50", "--set", "run.blocks=2",
+                   "--set", f"membrane.relax_steps={relax}"]
+            t0 = time.time()
+            subprocess.run(cmd, check=True, env=env)
+            times.append(time.time() - t0)
+            with open(os.path.join(d, "summary.json")) as f:
+                loop = json.load(f)["wall_time_s"]
+    return 100.0 / loop, 1000.0 / max(times[1] - times[0], 1e-3), times[0] - loop
+
+
+def hms(s):
+    return f"{s / 3600:.1f} h" if s >= 3600 else f"{s / 60:.1f} min"
+
+
+def summary_state(d):
+    p = os.path.join(d, "summary.json")
+    if not os.path.exists(p):
+        return None
+    with open(p) as f:
+        return json.load(f)
+
+
+def run_one(exe, r, threads, progress_every):
+    """Starts or resumes run r; relays mpcflow's progress (it prints it on a terminal: a pty)."""
+    s = summary_state(r["dir"])
+    if s is not None and s.get("completed"):
+        print(f"[{r['name']}] complete in {r['dir']}")
+        return 0
+    if os.path.exists(os.path.join(r["dir"], "checkpoint")):
+        cmd = [exe, "run", "--resume", r["dir"]]
+        print(f"[{r['name']}] resuming from {r['dir']}/checkpoint")
+    else:
+        cmd = [exe, "run", r["path"], "--out", r["dir"]] + [a for x in r["sets"] for a in ("--set", x)]
+        print(f"[{r['name']}] starting: {' '.join(cmd)}")
+    sys.stdout.flush()
+    master, slave = pty.openpty()
+    proc = subprocess.Popen(cmd, stdout=slave, stderr=slave, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
+    os.close(slave)
+    buf, last = "", 0.0
+    while True:
+        ready, _, _ = select.select([master], [], [], 1.0)
+        if ready:
+            try:
+                chunk = os.read(master, 4096).decode(errors="replace")
+            except OSError:
+                chunk = ""
+            if not chunk:
+                break
+            buf += chunk
+            *lines, buf = re.split(r"[\r\n]", buf)
+            for line in filter(None, (x.strip() for x in lines)):
+                if line.startswith("[mpcflow] step "):
+                    if time.time() - last >= progress_every:
+                        print(f"[{r['name']}] {line[len('[mpcflow] '):]}")
+                        sys.stdout.flush()
+                        last = time.time()
+                else:
+                    print(f"[{r['name']}] {line}")
+        elif proc.poll() is not None:
+            break
+    os.close(master)
+    return proc.wait()
+
+
+def est(j, *path):
+    x = j
+    for k in path:
+        if not isinstance(x, dict) or k not in x:
+            raise MissingKey(".".join(path))
+        x = x[k]
+    return x
+
+
+def value_error(j, *path):
+    x = est(j, *path)
+    if not isinstance(x, dict) or "value" not in x or "error" not in x:
+        raise MissingKey(".".join(path) + " {value, error}")
+    return float(x["value"]), float(x["error"])
+
+
+def ratio(a, b, scale=1.0):
+    """a / (scale b) with the error of independent a, b (the errors' correlation is ignored)."""
+    (va, ea), (vb, eb) = a, b
+    q = va / (scale * vb)
+    return q, abs(q) * math.hypot(ea / va if va else 0.0, eb / vb if vb else 0.0)
+
+
+def observables(r):
+    j = summary_state(r["dir"])
+    if j is None:
+        raise MissingKey("summary.json (no run)")
+    if not j.get("completed"):
+        raise MissingKey("completed (the run is unfinished: rerun the script to resume it)")
+    o = {k: value_error(j, "capillary", k) for k in CAPILLARY}
+    o.update({"leak_" + k: float(est(j, "leaks", k)) for k in LEAKS})
+    for k in MEMBRANE:
+        o[k] = value_error(j, "membrane", k)
+    o["shape_class"] = est(j, "membrane", "shape_class")
+    o["fractions"] = est(j, "membrane", "shape_class_fractions")
+    o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
+    o["dimple"] = ratio(o["ldmp"], o["lmax"])
+    return o
+
+
+def fmt(ve, digits=3):
+    return f"{ve[0]:.{digits}g} +- {ve[1]:.2g}"
+
+
+def check(runs):
+    """Prints the table and the criteria; returns the exit status."""
+    results, missing = {}, []
+    for r in runs:
+        try:
+            results[r["name"]] = observables(r)
+        except MissingKey as e:
+            missing.append(f"{r['name']}: {r['dir']}/summary.json lacks '{e}'")
+    print("\nrun      vm tau/Rcap       shape class   lmax/(2rmax)     ldmp/lmax        HT/HD            dP/vm          leaks/bounce")
+    for r in runs:
+        o = results.get(r["name"])
+        if o is None:
+            continue
+        print(f"{r['name']:8s} {fmt(o['vm_tau_over_Rcap']):17s} {o['shape_class']:13s} {fmt(o['aspect']):16s} "
+              f"{fmt(o['dimple']):16s} {fmt(o['HT_over_HD']):16s} {fmt(o['dP_over_vm']):14s} {o['leak_per_bounce']:.2g} "
+              f"({o['leak_count']:.0f} of {o['leak_bounces']:.3g})")
+        print(f"{'':8s} shape classes over the samples: {o['fractions']}")
+    failed = []
+
+    def crit(ok, what):
+        print(f"{'ok  ' if ok else 'FAIL'} {what}")
+        if not ok:
+            failed.append(what)
+
+    print()
+    for r in runs:
+        o = results.get(r["name"])
+        if o is None:
+            continue
+        n = r["name"]
+        if r["classes"]:
+            crit(o["shape_class"] in r["classes"], f"{n}: shape class {o['shape_class']}, expected {' or '.join(sorted(r['classes']))}")
+        if n == "rbc218":
+            a, d = o["aspect"], o["dimple"]
+            crit(abs(a[0] - 1) <= PARACHUTE_ASPECT_TOL, f"{n}: lmax/(2 rmax) = {fmt(a)} within {PARACHUTE_ASPECT_TOL} of 1")
+            crit(d[0] < 0.5, f"{n}: ldmp/lmax = {fmt(d)} below 0.5")
+        h = o["HT_over_HD"]
+        crit(h[0] < 1, f"{n}: HT/HD = {fmt(h)} below 1 ({(1 - h[0]) / h[1] if h[1] > 0 else float('inf'):.1f} sigma)")
+        crit(o["leak_per_bounce"] < LEAK_LIMIT, f"{n}: {o['leak_per_bounce']:.2g} leaks per bounce below {LEAK_LIMIT:g}"
+             f" ({o['leak_count']:.0f} leaks)")
+    for model in ("fluid", "rbc"):
+        rs = sorted((r for r in runs if r["model"] == model and r["name"] in results), key=lambda r: r["vmt"])
+        for a, b in zip(rs, rs[1:]):
+            pa, pb = results[a["name"]]["dP_over_vm"], results[b["name"]]["dP_over_vm"]
+            sig = (pa[0] - pb[0]) / math.hypot(pa[1], pb[1]) if pa[1] or pb[1] else float("inf")
+            crit(pb[0] < pa[0], f"{model}: dP/vm falls from {fmt(pa)} at {a['vmt']:g} to {fmt(pb)} at {b['vmt']:g} ({sig:.1f} sigma)")
+    if missing:
+        print("\ncannot check (the summary keys come from mpcflow's capillary and membrane observables):")
+        for m in missing:
+            print("  " + m)
+        return 2
+    return 1 if failed else 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "mpcflow"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "runs", "acceptance"))
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="runs: " + ", ".join(r[0] for r in RUNS))
+    ap.add_argument("--with-slipper", action="store_true", help="also rbc80 (the paper's slipper region, reported only)")
+    ap.add_argument("--transits", nargs=2, type=float, metavar=("WARMUP", "SAMPLED"),
+                    help="run lengths in transit times Rcap / vm for every run (default: the scene files', 3 and 6)")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--steps-per-s", type=float, help="coupled steps/s for the estimates (default: measured now)")
+    ap.add_argument("--progress-every", type=float, default=30.0, metavar="SECONDS")
+    ap.add_argument("--estimate-only", action="store_true")
+    ap.add_argument("--check-only", action="store_true")
+    args = ap.parse_args()
+    if not os.access(args.exe, os.X_OK):
+        sys.exit(f"capillary_acceptance: no mpcflow at {args.exe} (build it: bash scripts/build.sh, or --exe)")
+    runs = plan(args)
+    if not runs:
+        sys.exit("capillary_acceptance: no run selected (--only takes " + ", ".join(r[0] for r in RUNS) + ")")
+    if not args.check_only:
+        if args.steps_per_s:
+            rate, relax_rate, setup = args.steps_per_s, None, 0.0
+        else:
+            print(f"measuring the coupled step on {args.threads} threads (two 100-step runs)...")
+            sys.stdout.flush()
+            rate, relax_rate, setup = measure_rates(args.exe, args.threads)
+            print(f"  {rate:.1f} coupled steps/s, {relax_rate:.0f} relaxation steps/s, {setup:.1f} s set-up")
+        print("\nrun      vm tau/Rcap  Mach   transit  warm-up + sampled steps  estimated time")
+        total = 0.0
+        for r in runs:
+            t = r["total"] / rate + setup + (r["relax"] / relax_rate if relax_rate else 0.0)
+            total += t
+            print(f"{r['name']:8s} {r['vmt']:11.0f}  {r['mach']:.3f}  {r['transit']:7d}  {r['warmup']:7d} + {r['steps']:7d}"
+                  f"         {hms(t)}")
+        print(f"all      {hms(total)} on {args.threads} threads")
+        if args.estimate_only:
+            return 0
+        os.makedirs(args.out, exist_ok=True)
+        for r in runs:
+            st = run_one(args.exe, r, args.threads, args.progress_every)
+            if st == 5:
+                print(f"[{r['name']}] interrupted; rerun the script to resume it")
+                return 2
+            if st != 0:
+                print(f"[{r['name']}] mpcflow exited with status {st} (see the messages above and {r['dir']})")
+                return 3
+    return check(runs)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
