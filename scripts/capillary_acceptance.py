@@ -176,7 +176,7 @@ def est(j, *path):
     x = j
     for k in path:
         if not isinstance(x, dict) or k not in x:
-            raise MissingKey(".".join(path))
+            raise MissingKey(f"summary.json lacks '{'.'.join(path)}'")
         x = x[k]
     return x
 
@@ -184,7 +184,7 @@ def est(j, *path):
 def value_error(j, *path):
     x = est(j, *path)
     if not isinstance(x, dict) or "value" not in x or "error" not in x:
-        raise MissingKey(".".join(path) + " {value, error}")
+        raise MissingKey(f"summary.json's '{'.'.join(path)}' is not {{value, error}}")
     return float(x["value"]), float(x["error"])
 
 
@@ -198,9 +198,9 @@ def ratio(a, b, scale=1.0):
 def observables(r):
     j = summary_state(r["dir"])
     if j is None:
-        raise MissingKey("summary.json (no run)")
+        raise MissingKey("no summary.json: not run yet")
     if not j.get("completed"):
-        raise MissingKey("completed (the run is unfinished: rerun the script to resume it)")
+        raise MissingKey("the run is unfinished: rerun the script to resume it")
     o = {k: value_error(j, "capillary", k) for k in CAPILLARY}
     o.update({"leak_" + k: float(est(j, "leaks", k)) for k in LEAKS})
     for k in MEMBRANE:
@@ -223,7 +223,7 @@ def check(runs):
         try:
             results[r["name"]] = observables(r)
         except MissingKey as e:
-            missing.append(f"{r['name']}: {r['dir']}/summary.json lacks '{e}'")
+            missing.append(f"{r['name']} ({r['dir']}): {e}")
     print("\nrun      vm tau/Rcap       shape class   lmax/(2rmax)     ldmp/lmax        HT/HD            dP/vm          leaks/bounce")
     for r in runs:
         o = results.get(r["name"])

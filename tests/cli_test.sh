@@ -35,7 +35,7 @@ done
 check "rbc_parachute.toml warns of its Mach number 0.26" grep -q "warning (mach): Mach number 0.262" "$tmp/check_rbc_parachute"
 "$exe" run "$src/configs/rbc_capillary.toml" --set solvent.gravity=0.01 --out "$tmp/bad_both" 2>"$tmp/err_both"
 check "gravity and vm_tau_over_rcap together exit 2 naming both" bash -c "test $? -eq 2 && grep -q \"'solvent.gravity' = 0.01 and 'solvent.vm_tau_over_rcap' = 52\" '$tmp/err_both'"
-"$exe" check "$src/configs/poiseuille_slit.toml" --set solvent.vm_tau_over_rcap=41 2>"$tmp/err_slit"
+"$exe" check "$src/configs/rbc_capillary.toml" --set wall.type=slit --set wall.width=16 2>"$tmp/err_slit"
 check "vm_tau_over_rcap in a slit exits 2 naming the cylinder" bash -c "test $? -eq 2 && grep -q 'vm_tau_over_rcap.*needs wall.type = \"cylinder\"' '$tmp/err_slit'"
 
 "$exe" run "$src/configs/bulk_equilibrium.toml" --out "$tmp/bulk" --steps 100 --set run.warmup=10 -q
