@@ -3,3 +3,4 @@ file(GLOB MPCFLOW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 add_executable(mpcflow-bench ${MPCFLOW_BENCH_SOURCES})
 target_link_libraries(mpcflow-bench PRIVATE mpcflow_lib benchmark::benchmark)
 set_target_properties(mpcflow-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+target_compile_definitions(mpcflow-bench PRIVATE MPCFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,8 +1,13 @@
-// Membrane–solvent coupling kernels in the paper's capillary (R = 8, L = 80, 10 particles per
-// cell, 1.6e5 particles) with one 500-vertex cell (an oblate sphere mesh, axis along z, across
-// z = 0) moving by a flow-like drift per step. Rates are solvent particle-steps per second
-// (items/s), so a kernel compares directly with Stream/StreamCount/SolventStep of
-// solvent_bench.cpp. Names: <Kernel>/rbc_capillary/<precision>/<particles>.
+// Membrane–solvent coupling kernels and the coupled step in the paper's capillary (R = 8, L = 80,
+// 10 particles per cell, 1.6e5 particles) with one 500-vertex RBC, on the state of a real run:
+// configs/rbc_capillary.toml advanced kWarmSteps steps by the program's own pipeline, once per
+// process (the kernels' fixture copies its solvent and its membrane's last step, x0 -> x1).
+// Rates are solvent particle-steps per second (items/s), so a kernel compares directly with
+// Stream/StreamCount/SolventStep of solvent_bench.cpp. Names: <Kernel>/rbc_capillary/<precision>/<particles>.
+// CoupledStep/rbc_capillary: one whole coupled step (membrane substeps, stream with bounce-back,
+// sort, impulses, flip sweep with veto, closing forces, collision with the vertices, leak check
+// every run.sync_every steps, reordering); SolventStep/rbc_capillary: the same scene without
+// its [membrane] section, through the same program path (the ratio the target is on).
 // StreamCount/rbc_capillary is the plain fused stream on the same state, the baseline of
 // BounceBack (the stream with the bounce-back, fused with the count, plus the impulse fold);
 // Collision/rbc_capillary that of VertexCollision (the vertices' cell list and the collision
@@ -19,62 +24,90 @@
 #include "kernels/coupling/vertex_wall.hpp"
 #include "kernels/membrane/topology_rebuild.hpp"
 #include "kernels/walls/cylinder_wall.hpp"
-#include "src/state/membrane_mesh.hpp"
+#include <fstream>
+#include <sstream>
+#include "src/pipeline/coupled_pipeline.hpp"
+#include "src/pipeline/pipeline.hpp"
+#include "src/scene/scene.hpp"
 #include "src/state/solvent_state.hpp"
 
 namespace {
 using Exec = Kokkos::DefaultExecutionSpace;
 using namespace mpcflow;
 
-template <class Real> Vec3View<Real, Exec> upload(const std::vector<std::array<double, 3>>& a) {
-  Vec3View<Real, Exec> v("bench::x", a.size());
-  auto h = Kokkos::create_mirror_view(v);
-  for (size_t i = 0; i < a.size(); ++i)
-    for (int d = 0; d < 3; ++d) h(i, d) = Real(a[i][d]);
-  Kokkos::deep_copy(v, h);
-  return v;
+constexpr uint32_t kWarmSteps = 100;
+
+std::string rbc_capillary_toml() {
+  std::ifstream in(std::string(MPCFLOW_SOURCE_DIR) + "/configs/rbc_capillary.toml");
+  std::stringstream t;
+  t << in.rdbuf();
+  if (t.str().empty()) throw std::runtime_error("coupling_bench: cannot read configs/rbc_capillary.toml");
+  return t.str();
+}
+
+using RealPipe = CoupledPipeline<double, Exec, walls::CylinderWall<double>, true>;
+// The scene's pipeline after kWarmSteps steps, and the next step number (shared by all users).
+struct RealRun {
+  std::unique_ptr<RealPipe> p;
+  uint32_t step = 0;
+};
+RealRun& real_run() {
+  static RealRun r = [] {
+    const Scene s = load_scene("", {"run.precision=double"}, rbc_capillary_toml());
+    RealRun run{std::make_unique<RealPipe>(s, walls::CylinderWall<double>{8.0, 9.0, 9.0},
+                                           observables::ProfileGeometry<double>{observables::ProfileAxis::radial, 9, 9, 0.5}, 16)};
+    for (; run.step < kWarmSteps; ++run.step) run.p->advance(run.step);
+    return run;
+  }();
+  static const bool hook = (Kokkos::push_finalize_hook([] { r.p.reset(); }), true);  // free before Kokkos ends
+  (void)hook;
+  return r;
+}
+
+template <class Real, class V> void copy_into(const V& from, const Vec3View<Real, Exec>& to) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), from);
+  auto t = Kokkos::create_mirror_view(to);
+  for (size_t i = 0; i < h.extent(0); ++i)
+    for (int d = 0; d < 3; ++d) t(i, d) = Real(h(i, d));
+  Kokkos::deep_copy(to, t);
 }
 
 template <class Real> struct CellInCapillary {
   walls::CylinderWall<Real> wall{Real(8), Real(9), Real(9)};
   Grid<Real> grid{18, 18, 80, Real(1)};
   SolventState<Real, Exec> s;
-  solvent::StreamParams<Real> sp{Real(0.025), Real(0.02), Real(18), Real(18), Real(80)};
+  solvent::StreamParams<Real> sp{Real(0.025), Real(0.0102), Real(18), Real(18), Real(80)};
   Kokkos::View<int, Exec::memory_space> escaped{"escaped"};
   coupling::MembraneBounce<Real, Exec, walls::CylinderWall<Real>> mb;
   Vec3View<Real, Exec> vertex_v;
   membrane::MeshTopology<Exec> topo;
-  View1<int, Exec> membrane_id{"bench::membrane_id", 500}, vertex_offset{"bench::vertex_offset", 2};
+  View1<int, Exec> membrane_id, vertex_offset;
   Vec3<Real> shift{Real(0.3), Real(0.6), Real(0.1)};
 
-  CellInCapillary() : s(int(std::llround(10 * M_PI * 64 * 80)), 18 * 18 * 80) {
-    const auto w = wall;
-    initialize_solvent(s, Vec3<Real>{18, 18, 80}, Real(1), 1u, [w](Vec3<Real> r) { return w.inside(r); });
+  CellInCapillary() : s(real_run().p->solvent().size(), 18 * 18 * 80) {
+    const auto& run = *real_run().p;
+    copy_into<Real>(run.solvent().x, s.x);
+    copy_into<Real>(run.solvent().v, s.v);
     solvent::build_cell_list(Exec(), s.x, Vec3<Real>{0, 0, 0}, grid, s.cells);
     s.reorder(Exec());  // cell order, as the running step keeps it (sorted every 20 steps)
-    MembraneMesh mesh = make_sphere_mesh(500, sphere_radius_for_triangle_area(500, 0.41));
-    deform_to_oblate(mesh, 0.5);
-    auto x1 = mesh.x;
-    for (size_t i = 0; i < mesh.x.size(); ++i) {
-      mesh.x[i] = {mesh.x[i][0] + 9, mesh.x[i][1] + 9, mesh.x[i][2]};
-      // drift vm h = 0.17 * 0.025 along z and a small deformation
-      x1[i] = {mesh.x[i][0] + 1e-3 * std::sin(double(i)), mesh.x[i][1], mesh.x[i][2] + 0.0042};
-    }
+    const auto& ms = run.membrane();
+    const int nv = ms.n_vertices();
     coupling::MovingSurface<Real, Exec> m;
-    m.tri = decltype(m.tri)("bench::tri", mesh.triangles.size());
-    auto ht = Kokkos::create_mirror_view(m.tri);
-    for (size_t t = 0; t < mesh.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k) ht(t, k) = mesh.triangles[t][k];
-    Kokkos::deep_copy(m.tri, ht);
-    m.x0 = upload<Real>(mesh.x);
-    m.x1 = upload<Real>(x1);
-    m.grid = grid;
-    coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, grid, coupling::box_of(grid));
-    mb = {m, coupling::BounceParams<Real>::defaults(Real(1)), coupling::HitBuffer<Real, Exec>(8 * int(mesh.triangles.size()))};
-    vertex_v = Vec3View<Real, Exec>("bench::vertex_v", mesh.x.size());
+    m.tri = decltype(m.tri)("bench::tri", ms.topo.triangles.extent(0));
+    Kokkos::deep_copy(m.tri, ms.topo.triangles);
+    m.x0 = Vec3View<Real, Exec>("bench::x0", nv);
+    m.x1 = Vec3View<Real, Exec>("bench::x1", nv);
+    copy_into<Real>(ms.x0, m.x0);  // the last step's motion
+    copy_into<Real>(ms.x, m.x1);
+    membrane_id = View1<int, Exec>("bench::membrane_id", nv);
+    vertex_offset = View1<int, Exec>("bench::vertex_offset", 2);
+    Kokkos::deep_copy(Kokkos::subview(vertex_offset, 1), nv);
+    coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane_id, 1, coupling::box_of(grid), Real(0.5),
+                            coupling::BounceParams<Real>::defaults(Real(1)).push, false);
+    mb = {m, coupling::BounceParams<Real>::defaults(Real(1)), coupling::HitBuffer<Real, Exec>(16 * int(m.tri.extent(0)))};
+    vertex_v = Vec3View<Real, Exec>("bench::vertex_v", nv);
     topo.triangles = m.tri;
-    membrane::rebuild_topology(Exec(), topo, int(mesh.x.size()));
-    Kokkos::deep_copy(Kokkos::subview(vertex_offset, 1), int(mesh.x.size()));
+    membrane::rebuild_topology(Exec(), topo, nv);
     solvent::build_cell_list(Exec(), s.x, shift, grid, s.cells);
   }
 };
@@ -96,9 +129,7 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
   timed_loop(state, c.s.size(), [&] {
     coupling::stream_bounce_back_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, c.mb,
                                            solvent::grid_shift<Real>(1u, k++, Real(1)), c.grid, c.s.cells);
-    coupling::apply_bounce_impulses(Exec(), c.mb.hits, c.mb.m.tri, c.vertex_v, Real(10));
-    auto stats = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c.mb.hits.stats);
-    hits += stats(0);
+    hits += coupling::apply_bounce_impulses(Kokkos::Serial(), c.mb.hits, c.mb.m.tri, c.vertex_v, Real(10)).hits;
   });
   state.counters["hits_per_step"] = double(hits) / double(state.iterations());
   // particles that take the bounce-back path (their free flight's box touches an occupied bin)
@@ -106,19 +137,19 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
   const auto x = c.s.x, v = c.s.v;
   const auto mb = c.mb;
   const Real h = c.sp.h, g = c.sp.g;
+  const auto wall = c.wall;
   Kokkos::parallel_reduce(
       "bench::near", Kokkos::RangePolicy<Exec>(0, c.s.size()),
-      KOKKOS_LAMBDA(const int i, int& n) {
-        const Vec3<Real> u = load3(v, i);
-        n += mb.near(load3(x, i), Vec3<Real>{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h});
-      },
-      near);
+      KOKKOS_LAMBDA(const int i, int& n) { n += mb.near(load3(x, i), load3(v, i), wall, h, g); }, near);
   state.counters["near_fraction"] = double(near) / double(c.s.size());
 }
 template <class Real> void BM_TriangleBins(benchmark::State& state) {
   CellInCapillary<Real> c;
   auto m = c.mb.m;
-  timed_loop(state, c.s.size(), [&] { coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, m.grid, coupling::box_of(m.grid)); });
+  timed_loop(state, c.s.size(), [&] {
+    coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, c.membrane_id, 1, coupling::box_of(c.grid), Real(0.5),
+                            c.mb.p.push, false);
+  });
 }
 
 // The SRD collision of the same state without and with the vertices (their cell list included).
@@ -143,11 +174,11 @@ template <class Real> void BM_VertexCollision(benchmark::State& state) {
 template <class Real> void BM_LeakCheck(benchmark::State& state) {
   CellInCapillary<Real> c;
   coupling::MeshInside<Real, Exec> inside;
-  coupling::build_mesh_inside(Exec(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
+  coupling::build_mesh_inside(Kokkos::Serial(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
   View1<int, Exec> label("bench::label", c.s.size());
   coupling::label_particles(Exec(), c.s.x, label, inside);
   timed_loop(state, c.s.size(), [&] {
-    coupling::build_mesh_inside(Exec(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
+    coupling::build_mesh_inside(Kokkos::Serial(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
     benchmark::DoNotOptimize(coupling::check_leaks(Exec(), c.s.x, label, c.s.cells, c.shift, c.grid, inside, c.mb.m.bins, c.mb.p.push));
   });
 }
@@ -167,6 +198,21 @@ template <class Real> void BM_VertexWall(benchmark::State& state) {
   });
 }
 
+// The whole coupled step of the real run, and the solvent-only step of the same scene through
+// the same program path (make_pipeline of rbc_capillary.toml without its [membrane] section).
+void BM_CoupledStep(benchmark::State& state) {
+  RealRun& r = real_run();
+  timed_loop(state, r.p->solvent().size(), [&] { r.p->advance(r.step++); });
+}
+void BM_SolventStepSameScene(benchmark::State& state) {
+  std::string t = rbc_capillary_toml();
+  t = t.substr(0, t.find("[membrane]"));
+  auto p = make_pipeline(load_scene("", {"run.precision=double"}, t));
+  uint32_t k = 0;
+  for (; k < 20; ++k) p->advance(k);
+  timed_loop(state, p->n_particles(), [&] { p->advance(k++); });
+}
+
 template <class Real> void register_all(const char* precision) {
   const std::pair<const char*, void (*)(benchmark::State&)> kernels[] = {
       {"StreamCount", BM_StreamCount<Real>},   {"BounceBack", BM_BounceBack<Real>},
@@ -178,5 +224,16 @@ template <class Real> void register_all(const char* precision) {
     benchmark::RegisterBenchmark(full.c_str(), fn)->UseManualTime();
   }
 }
-const bool registered = (register_all<double>("double"), register_all<float>("float"), true);
+void register_steps() {
+  // names from the scene (read at registration; the pipelines are built when a benchmark runs)
+  std::string t = rbc_capillary_toml();
+  const long n_coupled = long(load_scene("", {}, t).n_particles());
+  const long n_solvent = long(load_scene("", {}, t.substr(0, t.find("[membrane]"))).n_particles());
+  benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary/double/" + std::to_string(n_coupled)).c_str(), BM_CoupledStep)
+      ->UseManualTime();
+  benchmark::RegisterBenchmark(("SolventStep/rbc_capillary/double/" + std::to_string(n_solvent)).c_str(),
+                               BM_SolventStepSameScene)
+      ->UseManualTime();
+}
+const bool registered = (register_all<double>("double"), register_all<float>("float"), register_steps(), true);
 }  // namespace

@@ -28,8 +28,7 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
   m.tri = triangles_view<Exec>(surf.tri);
   m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
   m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
-  m.grid = grid;
-  coupling::bin_triangles(Exec(), m.bins, m.tri, m.x0, m.x1, grid, coupling::box_of(grid));
+  bin_surface(m.bins, m.tri, m.x0, m.x1, vertex_membranes<Exec>(surf), grid, coupling::BounceParams<Real>::defaults(Real(1)).push);
   const coupling::MembraneBounce<Real, Exec, Wall> mb{m, coupling::BounceParams<Real>::defaults(Real(1)),
                                                        coupling::HitBuffer<Real, Exec>(8 * int(surf.tri.size()))};
   auto x = to_view<Real, Exec>(in.r, "x");
@@ -44,7 +43,7 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
     coupling::stream_bounce_back(Exec(), x, v, wall, sp, escaped, mb);
   }
   Outcome<Real> out;
-  out.lost = coupling::apply_bounce_impulses(Exec(), mb.hits, m.tri, vv, vertex_mass);
+  out.lost = coupling::apply_bounce_impulses(Exec(), mb.hits, m.tri, vv, vertex_mass).lost;
   auto stats = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), mb.hits.stats);
   out.hits = stats(0);
   out.multi = stats(1);

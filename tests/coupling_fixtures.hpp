@@ -40,6 +40,31 @@ template <class Space> Kokkos::View<int* [3], Kokkos::LayoutRight, typename Spac
   return v;
 }
 
+// Membrane of each vertex (from the triangles' membranes) and the vertex ranges of the two spheres.
+template <class Space> View1<int, Space> vertex_membranes(const reference::SurfaceSpec& s) {
+  View1<int, Space> id("membrane_id", s.x0.size());
+  auto h = Kokkos::create_mirror_view(id);
+  for (size_t t = 0; t < s.tri.size(); ++t)
+    for (int k = 0; k < 3; ++k) h(s.tri[t][k]) = s.membrane[t];
+  Kokkos::deep_copy(id, h);
+  return id;
+}
+template <class Space> View1<int, Space> sphere_vertex_offsets(const reference::SurfaceSpec& s) {
+  View1<int, Space> vo("vertex_offset", 3);
+  auto h = Kokkos::create_mirror_view(vo);
+  h(0) = 0;
+  h(1) = int(s.x0.size()) / 2;
+  h(2) = int(s.x0.size());
+  Kokkos::deep_copy(vo, h);
+  return vo;
+}
+// The bounce-back's bins (a/2, padded by push) of the surface moving x0 -> x1.
+template <class Real, class Space, class TriView>
+void bin_surface(coupling::TriangleBins<Real, Space>& bins, const TriView& tri, const Vec3View<Real, Space>& x0,
+                 const Vec3View<Real, Space>& x1, const View1<int, Space>& membrane_id, const Grid<Real>& g, Real push) {
+  coupling::bin_triangles(Space(), bins, tri, x0, x1, membrane_id, 2, coupling::box_of(g), Real(0.5) * g.a, push, false);
+}
+
 template <class Real> std::vector<std::array<Real, 3>> as_real(const std::vector<std::array<double, 3>>& a) {
   std::vector<std::array<Real, 3>> out(a.size());
   for (size_t i = 0; i < a.size(); ++i)

@@ -20,19 +20,9 @@ template <class Real, class Exec> struct Mesh {
   Mesh(const reference::SurfaceSpec& s, const Grid<Real>& g) {
     tri = triangles_view<Exec>(s.tri);
     x = to_view<Real, Exec>(as_real<Real>(s.x1), "x1");
-    membrane_id = View1<int, Exec>("id", s.x1.size());
-    auto h = Kokkos::create_mirror_view(membrane_id);
-    for (size_t t = 0; t < s.tri.size(); ++t)
-      for (int k = 0; k < 3; ++k) h(s.tri[t][k]) = s.membrane[t];
-    Kokkos::deep_copy(membrane_id, h);
-    View1<int, Exec> vo("vertex_offset", 3);
-    auto hv = Kokkos::create_mirror_view(vo);
-    hv(0) = 0;
-    hv(1) = int(s.x1.size()) / 2;
-    hv(2) = int(s.x1.size());
-    Kokkos::deep_copy(vo, hv);
-    coupling::build_mesh_inside(Exec(), inside, tri, x, membrane_id, vo, g);
-    coupling::bin_triangles(Exec(), near, tri, x, x, g, coupling::box_of(g));
+    membrane_id = vertex_membranes<Exec>(s);
+    coupling::build_mesh_inside(Exec(), inside, tri, x, membrane_id, sphere_vertex_offsets<Exec>(s), g);
+    bin_surface(near, tri, x, x, membrane_id, g, sizeof(Real) == 4 ? Real(1e-4) : Real(1e-9));
   }
 };
 }  // namespace

@@ -50,60 +50,43 @@ template <class Real> KOKKOS_INLINE_FUNCTION bool ray_crosses(Vec3<Real> a, Vec3
   return z > Real(0);
 }
 
-// Point-in-mesh test against the triangles at positions x (binned into columns).
+// Point-in-mesh test against the triangles at positions x (binned into per-membrane columns).
 template <class Real, class Space> struct MeshInside {
   Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> tri;
-  View1<int, Space> membrane_id;  // per vertex
-  TriangleBins<Real, Space> columns;
-  Grid<Real> column_grid;  // columns a/2 wide, nz = 1
-  Kokkos::View<Real* [3], Kokkos::LayoutLeft, typename Space::memory_space> centre;  // per membrane
+  TriangleBins<Real, Space> columns;  // a/2 wide, nz = 1
 
   KOKKOS_INLINE_FUNCTION int operator()(Vec3<Real> p) const {
-    uint64_t parity = 0;
-    const int ix = math::imod(int(math::floor(p.x / column_grid.a)), column_grid.nx);
-    const int iy = math::imod(int(math::floor(p.y / column_grid.a)), column_grid.ny);
-    const int c = iy * column_grid.nx + ix;
-    int m_last = -1;
-    Vec3<Real> cm{0, 0, 0}, pc{0, 0, 0};  // centre of membrane m_last, the point relative to it
-    for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {
-      const int t = columns.member(k), m = membrane_id(tri(t, 0));
-      if (m != m_last) {
-        cm = load3(centre, m);
-        pc = min_image(p - cm, columns.L);
-        m_last = m;
-      }
-      const Vec3<Real> tc{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)};
-      const Vec3<Real> dc = min_image(tc - cm, columns.L) - pc;
-      if (math::fabs(dc.x) > columns.bounds(t, 3) || math::fabs(dc.y) > columns.bounds(t, 4)) continue;
-      const SweptTriangle<Real> s = columns.relative(t, dc);
-      if (ray_crosses(s.a0, s.b0, s.c0)) parity ^= uint64_t(1) << m;
+    for (int m = 0; m < columns.n_membranes; ++m) {
+      // the point and the triangles in their images nearest the membrane's box centre
+      const Vec3<Real> cm = columns.grid(m).c, pc = min_image(p - cm, columns.L);
+      bool odd = false;
+      columns.for_each_bin(m, p, Vec3<Real>{0, 0, 0}, [&](int c) {
+        for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {
+          const int t = columns.member(k);
+          const Vec3<Real> tc{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)};
+          const Vec3<Real> dc = min_image(tc - cm, columns.L) - pc;
+          if (math::fabs(dc.x) > columns.bounds(t, 3) || math::fabs(dc.y) > columns.bounds(t, 4)) continue;
+          const SweptTriangle<Real> s = columns.relative(t, dc);
+          odd = odd != ray_crosses(s.a0, s.b0, s.c0);
+        }
+      });
+      if (odd) return m;
     }
-    for (int m = 0; m < 64; ++m)
-      if (parity & (uint64_t(1) << m)) return m;
     return -1;
   }
 };
 
-// (Re)builds `in` for the triangles at positions x in the box of `grid`: column bins and the
-// membranes' centres (one work item per membrane sums its vertices in order: deterministic).
-template <class Real, class Space>
-void build_mesh_inside(const Space& space, MeshInside<Real, Space>& in,
+// (Re)builds `in` for the triangles at positions x in the box of `grid` (membrane_id per vertex,
+// vertex_offset: the membranes' vertex ranges), on `run` (triangle_bins.hpp).
+template <class Real, class Run, class Space>
+void build_mesh_inside(const Run& run, MeshInside<Real, Space>& in,
                        const Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space>& tri,
                        const Vec3View<Real, Space>& x, const View1<int, Space>& membrane_id,
                        const View1<int, Space>& vertex_offset, const Grid<Real>& grid) {
-  const int nm = int(vertex_offset.extent(0)) - 1;
-  if (int(in.centre.extent(0)) != nm) in.centre = decltype(in.centre)("coupling::membrane_centre", nm);
   in.tri = tri;
-  in.membrane_id = membrane_id;
-  in.column_grid = {2 * grid.nx, 2 * grid.ny, 1, Real(0.5) * grid.a};  // a/2 wide: ~1/3 the triangles of a
-  bin_triangles(space, in.columns, tri, x, x, in.column_grid, box_of(grid));
-  const auto centre = in.centre;
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("coupling::membrane_centre"), Kokkos::RangePolicy<Space>(space, 0, nm), KOKKOS_LAMBDA(const int m) {
-        Vec3<Real> sum{0, 0, 0};
-        for (int i = vertex_offset(m); i < vertex_offset(m + 1); ++i) sum += load3(x, i);
-        store3(centre, m, (Real(1) / Real(vertex_offset(m + 1) - vertex_offset(m))) * sum);
-      });
+  const Real pad = sizeof(Real) == 4 ? Real(1e-4) : Real(1e-9);  // round-off of the column boxes
+  bin_triangles(run, in.columns, tri, x, x, membrane_id, int(vertex_offset.extent(0)) - 1, box_of(grid), Real(0.5) * grid.a,
+                pad, true);
 }
 
 template <class Real, class Exec>
@@ -141,10 +124,11 @@ struct LeakCount {
   int wrong = 0, restored = 0;
 };
 
-// Tests the particles of the shifted cells within a/2 of an occupied bin of `near` (the
-// bounce-back's bins of the step, whose end positions x1 are the positions `inside` was built
-// from) and puts back the wrong ones. Particles that
-// leaked deeper are found when they come near the membrane again.
+// Tests the particles of the shifted cells within a/2 of an occupied bin of `near` (the bins at
+// the end positions x1, the positions `inside` was built from) and puts back the wrong ones.
+// Only the cells over each membrane's bin box (widened by 1.5 a) are visited: the work scales
+// with the membranes, not with the grid. Particles that leaked deeper are found when they come
+// near the membrane again.
 template <class Real, class Exec>
 LeakCount check_leaks(const Exec& exec, const Vec3View<Real, Exec>& x, const View1<int, Exec>& label,
                       const solvent::CellList<Exec>& cl, Vec3<Real> shift, const Grid<Real>& grid,
@@ -152,58 +136,75 @@ LeakCount check_leaks(const Exec& exec, const Vec3View<Real, Exec>& x, const Vie
   const auto offset = cl.offset;
   const auto members = cl.members;
   const Grid<Real> g = grid;
-  int64_t packed = 0;
-  Kokkos::parallel_reduce(
-      MPCFLOW_LABEL("coupling::check_leaks"), Kokkos::RangePolicy<Exec>(exec, 0, cl.n_cells()),
-      KOKKOS_LAMBDA(const int c, int64_t& acc) {
-        if (offset(c + 1) == offset(c)) return;
-        // near: an occupied bin within a/2 of the cell (a leaked particle is within |v| h ~ 0.1 a
-        // of the surface after a step)
-        const Vec3<Real> lo = solvent::cell_corner(c, shift, g);
-        const Vec3<Real> half{Real(0.5) * g.a, Real(0.5) * g.a, Real(0.5) * g.a};
-        bool is_near = false;
-        for_each_bin(g, lo - half, lo + half + half + half, [&](int b) { is_near = is_near || near.occupied(b); });
-        if (!is_near) return;
-        for (int j = offset(c); j < offset(c + 1); ++j) {
-          const int i = members(j);
-          const Vec3<Real> p = load3(x, i);
-          const int side = inside(p);
-          const int want = label(i);
-          if (side == want) continue;
-          acc += int64_t(1) << 32;
-          // the membrane crossed: the one the label names, else the one it is found in
-          const int m = want >= 0 ? want : side;
-          Real best = Real(1e30);
-          int t_best = -1;
-          Vec3<Real> q_best{0, 0, 0};
-          const Vec3<Real> one{g.a, g.a, g.a};
-          for_each_bin(g, p - one, p + one, [&](int b) {
-            for (int k = near.offset(b); k < near.offset(b + 1); ++k) {
-              const int t = near.member(k);
-              if (inside.membrane_id(inside.tri(t, 0)) != m) continue;
-              Vec3<Real> dc;
-              near.overlaps(t, p, one, dc);
-              const SweptTriangle<Real> s = near.relative(t, dc);  // at x1: a1, b1, c1
-              const Vec3<Real> q = closest_on_triangle(s.a1, s.b1, s.c1);
-              const Real d2 = norm2(q);
-              if (d2 < best || (d2 == best && t < t_best)) { best = d2; t_best = t; q_best = q; }
+  const int dims[3] = {g.nx, g.ny, g.nz};
+  LeakCount out;
+  for (int mb = 0; mb < near.n_membranes; ++mb) {
+    // the shifted cells over membrane mb's bin box: cell k spans [k a + s, (k + 1) a + s)
+    const BinGrid<Real> G = near.grid_host(mb);
+    if (G.n[0] == 0) continue;
+    int k0[3], nk[3];
+    for (int d = 0; d < 3; ++d) {
+      const Real w = G.half[d] + Real(1.5) * g.a;
+      k0[d] = int(math::floor((G.c[d] - w - shift[d]) / g.a));
+      const int span = int(math::floor((G.c[d] + w - shift[d]) / g.a)) - k0[d] + 1;
+      nk[d] = span < dims[d] ? span : dims[d];
+    }
+    int64_t packed = 0;
+    Kokkos::parallel_reduce(
+        MPCFLOW_LABEL("coupling::check_leaks"), Kokkos::RangePolicy<Exec>(exec, 0, nk[0] * nk[1] * nk[2]),
+        KOKKOS_LAMBDA(const int q, int64_t& acc) {
+          const int ix = math::imod(k0[0] + q % nk[0], g.nx), iy = math::imod(k0[1] + (q / nk[0]) % nk[1], g.ny);
+          const int iz = math::imod(k0[2] + q / (nk[0] * nk[1]), g.nz);
+          const int c = (iz * g.ny + iy) * g.nx + ix;
+          if (offset(c + 1) == offset(c)) return;
+          // near: an occupied bin within a/2 of the cell (a leaked particle is within |v| h ~ 0.1 a
+          // of the surface after a step)
+          const Vec3<Real> centre = solvent::cell_corner(c, shift, g) + Vec3<Real>{Real(0.5) * g.a, Real(0.5) * g.a, Real(0.5) * g.a};
+          bool is_near = false;
+          near.for_each_bin(mb, centre, Vec3<Real>{g.a, g.a, g.a}, [&](int b) { is_near = is_near || near.occupied(b); });
+          if (!is_near) return;
+          for (int j = offset(c); j < offset(c + 1); ++j) {
+            const int i = members(j);
+            const Vec3<Real> p = load3(x, i);
+            const int side = inside(p);
+            const int want = label(i);
+            if (side == want) continue;
+            acc += int64_t(1) << 32;
+            // the membrane crossed: the one the label names, else the one it is found in
+            const int m = want >= 0 ? want : side;
+            Real best = Real(1e30);
+            int t_best = -1;
+            Vec3<Real> q_best{0, 0, 0};
+            const Vec3<Real> one{g.a, g.a, g.a};
+            near.for_each_bin(m, p, one, [&](int b) {
+              for (int k = near.offset(b); k < near.offset(b + 1); ++k) {
+                const int t = near.member(k);
+                Vec3<Real> dc;
+                near.overlaps(t, p, one, dc);
+                const SweptTriangle<Real> s = near.relative(t, dc);  // at x1: a1, b1, c1
+                const Vec3<Real> qt = closest_on_triangle(s.a1, s.b1, s.c1);
+                const Real d2 = norm2(qt);
+                if (d2 < best || (d2 == best && t < t_best)) { best = d2; t_best = t; q_best = qt; }
+              }
+            });
+            if (t_best >= 0) {
+              const SweptTriangle<Real> s = near.relative(t_best, Vec3<Real>{0, 0, 0});
+              const Vec3<Real> n = cross(s.b1 - s.a1, s.c1 - s.a1);  // outward
+              const Real out_push = want == m ? -push : push;      // into membrane m, or out of it
+              const Vec3<Real> moved = p + q_best + (out_push / norm(n)) * n;
+              if (inside(moved) == want) {
+                store3(x, i, Vec3<Real>{math::wrap(moved.x, g.Lx()), math::wrap(moved.y, g.Ly()), math::wrap(moved.z, g.Lz())});
+                acc += 1;
+                continue;
+              }
             }
-          });
-          if (t_best >= 0) {
-            const SweptTriangle<Real> s = near.relative(t_best, Vec3<Real>{0, 0, 0});
-            const Vec3<Real> n = cross(s.b1 - s.a1, s.c1 - s.a1);  // outward
-            const Real out = want == m ? -push : push;          // into membrane m, or out of it
-            const Vec3<Real> moved = p + q_best + (out / norm(n)) * n;
-            if (inside(moved) == want) {
-              store3(x, i, Vec3<Real>{math::wrap(moved.x, g.Lx()), math::wrap(moved.y, g.Ly()), math::wrap(moved.z, g.Lz())});
-              acc += 1;
-              continue;
-            }
+            label(i) = side;  // not restored: the label follows the particle
           }
-          label(i) = side;  // not restored: the label follows the particle
-        }
-      },
-      packed);
-  return {int(packed >> 32), int(packed & 0xffffffff)};
+        },
+        packed);
+    out.wrong += int(packed >> 32);
+    out.restored += int(packed & 0xffffffff);
+  }
+  return out;
 }
 }  // namespace mpcflow::coupling

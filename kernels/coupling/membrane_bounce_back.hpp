@@ -4,8 +4,9 @@
 // may meet a triangle and runs inside the same pass (fused with the cell sort's count, so every
 // particle is read once and binned where it really ends; nothing is re-binned afterwards).
 //
-// Per particle: the box of its free flight over the step is looked up in the triangle bins
-// (triangle_bins.hpp). No occupied bin: the plain stream (bitwise the solvent's stream_one).
+// Per particle: the box of its free flight over the step (if the flight leaves the wall, the box
+// its reflections can reach) is looked up in the triangle bins (triangle_bins.hpp). No occupied
+// bin: the plain stream (bitwise the solvent's stream_one).
 // Otherwise the step is flown in segments: over the remaining time tau the particle moves on the
 // chord r + s d, d = u tau + g tau^2/2 e_z, s in [0, 1] (gravity bends the path by at most
 // g tau^2/8 ~ 2e-6 a at h = 0.025: the chord and the parabola end at the same point, so they cross
@@ -27,8 +28,11 @@
 // applied to the vertex velocities at the end of the step (positions x1) it changes L by
 // sum_k w_k (x1_k - x_k(t_hit)) x J, of order |J| |u_w| h per hit (the SRD collision does not
 // conserve angular momentum either).
-// Traffic per particle off the membrane: reads r, v (6 Real) and 2 ints of the bin offsets,
-// writes r, v; near it, ~10-30 triangles (18 Real, 3 int each) per segment.
+// Candidates: the triangles of the a/2 bins the segment's box covers whose padded box meets it
+// and whose swept plane slab (triangle_bins.hpp) its ends do not both lie beyond: only those set
+// up the cubic. Both rejects are exact bounds (pad `push`), so they change no outcome.
+// Traffic per particle off the membrane: reads r, v (6 Real) and one box per membrane, writes
+// r, v; near it, ~10 triangles (6 Real of box, 5 of slab) per segment, ~1 of them in full.
 #include "kernels/coupling/moving_triangle.hpp"
 #include "kernels/coupling/triangle_bins.hpp"
 #include "kernels/solvent/stream.hpp"
@@ -51,7 +55,6 @@ template <class Real, class Space> struct MovingSurface {
   Kokkos::View<int* [3], Kokkos::LayoutRight, typename Space::memory_space> tri;
   Vec3View<Real, Space> x0, x1;
   TriangleBins<Real, Space> bins;
-  Grid<Real> grid;
 };
 
 // Recorded hits: key = particle * 64 + hit number (unique, the fold order), triangle, weights,
@@ -75,18 +78,22 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   BounceParams<Real> p;
   HitBuffer<Real, Space> hits;
 
-  // Whether the box of the path r -> r + d touches an occupied bin.
-  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> d) const {
-    bool any = false;
+  // Whether the particle's flight over the step may come near a triangle: the box of its chord
+  // r -> r + d touches an occupied bin; if the chord leaves the wall, the reflected flight
+  // (speed at most |u| + |g| h) anywhere within (|u| + |g| h) h of r does.
+  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> u, const Wall& wall, Real h, Real g) const {
+    const Vec3<Real> d{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h};
+    if (walls::has_wall<Wall>::value && !wall.inside(r + d)) {
+      const Real reach = (norm(u) + math::fabs(g) * h) * h;
+      return m.bins.near(r, Vec3<Real>{reach, reach, reach});
+    }
     const Vec3<Real> half{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
-    const Vec3<Real> mid = r + Real(0.5) * d;
-    for_each_bin(m.grid, mid - half, mid + half, [&](int c) { any = any || m.bins.occupied(c); });
-    return any;
+    return m.bins.near(r + Real(0.5) * d, half);
   }
 
   // One particle's step of length h under gravity g along z, with wall and membrane.
   KOKKOS_INLINE_FUNCTION void stream(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
-    if (!near(r, Vec3<Real>{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h})) {
+    if (!near(r, u, wall, h, g)) {
       solvent::stream_one(r, u, wall, h, g);
       return;
     }
@@ -105,31 +112,34 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
       const Vec3<Real> mid = r + Real(0.5) * d;
       const Real frac = t0 / h;
       const Vec3<Real> margin = half + Vec3<Real>{p.push, p.push, p.push};  // round-off of the boxes
-      for_each_bin(m.grid, mid - half, mid + half, [&](int c) {
-        for (int k = m.bins.offset(c); k < m.bins.offset(c + 1); ++k) {
-          const int t = m.bins.member(k);
-          Vec3<Real> dc;
-          if (!m.bins.overlaps(t, mid, margin, dc)) continue;
-          const SweptTriangle<Real> st = m.bins.relative(t, dc + Real(0.5) * d);
-          MovingTriangle<Real> mt;
-          mt.a = st.a0 + frac * (st.a1 - st.a0);
-          mt.b = st.b0 + frac * (st.b1 - st.b0);
-          mt.c = st.c0 + frac * (st.c1 - st.c0);
-          mt.da = st.a1 - mt.a;
-          mt.db = st.b1 - mt.b;
-          mt.dc = st.c1 - mt.c;
-          mt.d = d;
-          Real s, wt[3], ft;
-          Vec3<Real> nt;
-          if (earliest_crossing(mt, p.bary_tol, s, wt, nt, ft) && (s < s_best || (s == s_best && t < t_best))) {
-            s_best = s;
-            t_best = t;
-            for (int q = 0; q < 3; ++q) w[q] = wt[q];
-            n = nt;
-            f0 = ft;
+      for (int mem = 0; mem < m.bins.n_membranes; ++mem)
+        m.bins.for_each_bin(mem, mid, half, [&](int c) {
+          for (int k = m.bins.offset(c); k < m.bins.offset(c + 1); ++k) {
+            const int t = m.bins.member(k);
+            Vec3<Real> dc;
+            if (!m.bins.overlaps(t, mid, margin, dc)) continue;
+            // the path's ends relative to the triangle's centre: -dc -+ d/2
+            if (!m.bins.in_slab(t, -dc - Real(0.5) * d, Real(0.5) * d - dc, p.push)) continue;
+            const SweptTriangle<Real> st = m.bins.relative(t, dc + Real(0.5) * d);
+            MovingTriangle<Real> mt;
+            mt.a = st.a0 + frac * (st.a1 - st.a0);
+            mt.b = st.b0 + frac * (st.b1 - st.b0);
+            mt.c = st.c0 + frac * (st.c1 - st.c0);
+            mt.da = st.a1 - mt.a;
+            mt.db = st.b1 - mt.b;
+            mt.dc = st.c1 - mt.c;
+            mt.d = d;
+            Real s, wt[3], ft;
+            Vec3<Real> nt;
+            if (earliest_crossing(mt, p.bary_tol, s, wt, nt, ft) && (s < s_best || (s == s_best && t < t_best))) {
+              s_best = s;
+              t_best = t;
+              for (int q = 0; q < 3; ++q) w[q] = wt[q];
+              n = nt;
+              f0 = ft;
+            }
           }
-        }
-      });
+        });
       const Real t_hit = s_best * left;
       if (t_best < 0 || t_wall <= t_hit) {
         if (t_wall >= left) {
@@ -215,17 +225,22 @@ void stream_bounce_back_and_count(const Exec& exec, const Vec3View<Real, Exec>& 
 
 // Folds the recorded impulses into the vertex velocities in (particle, hit) order: one work item
 // heap-sorts the hit slots by key and adds w_k J / M_v to each vertex (about 100 hits per step
-// for one RBC at h = 0.025). Returns the number of hits lost to a full buffer (the caller stops).
-template <class Real, class Exec, class TriView>
-int apply_bounce_impulses(const Exec& exec, const HitBuffer<Real, Exec>& hits, const TriView& tri,
-                          const Vec3View<Real, Exec>& vertex_v, Real vertex_mass) {
+// for one RBC at h = 0.025). Runs on `run` (one item: the pipeline passes a serial space on a
+// host); the hit count is the one value the host reads back. Returns the hits and those lost to
+// a full buffer (the caller stops).
+struct BounceTotals {
+  int hits = 0, lost = 0;
+};
+template <class Real, class Run, class Space, class TriView, class VertexV>
+BounceTotals apply_bounce_impulses(const Run& run, const HitBuffer<Real, Space>& hits, const TriView& tri,
+                                   const VertexV& vertex_v, Real vertex_mass) {
   int total = 0;
   Kokkos::deep_copy(total, Kokkos::subview(hits.stats, 0));
   const int n = total < hits.capacity() ? total : hits.capacity();
   const Real inv_m = Real(1) / vertex_mass;
   const auto h = hits;
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("coupling::bounce_impulses"), Kokkos::RangePolicy<Exec>(exec, 0, 1), KOKKOS_LAMBDA(const int) {
+      MPCFLOW_LABEL("coupling::bounce_impulses"), Kokkos::RangePolicy<Run>(run, 0, 1), KOKKOS_LAMBDA(const int) {
         for (int k = 0; k < n; ++k) h.order(k) = k;
         // heap sort of order[0, n) by key (keys are unique)
         auto sift = [&](int root, int end) {
@@ -256,7 +271,7 @@ int apply_bounce_impulses(const Exec& exec, const HitBuffer<Real, Exec>& hits, c
           }
         }
       });
-  exec.fence();
-  return total - n;
+  run.fence();
+  return {total, total - n};
 }
 }  // namespace mpcflow::coupling

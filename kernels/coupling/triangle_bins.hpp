@@ -1,15 +1,29 @@
 #pragma once
-// Triangles binned into the unshifted cells of the collision grid by the bounding box they sweep
-// during one step (the six positions of their vertices at the start, x0, and at the end, x1: a
-// triangle whose vertices move linearly stays inside their convex hull). A particle path that
-// meets the triangle lies in the box, so the bounce-back only tests the triangles of the bins its
-// own path's box covers (no all-pairs search). Periodic box: each triangle is unwrapped about its
-// vertex a (minimum image), so a triangle across z = 0 / Lz is one box whose bin indices wrap;
-// membrane positions need not be wrapped into the box.
-// Kernels (T triangles, C cells): zero (C), count (one thread per triangle, one atomic per bin it
-// covers, ~8), scan (C + 1), fill (one thread per triangle, atomic cursor). The order of the
-// triangles inside a bin is not fixed, and nothing depends on it: every user takes a minimum
-// with a total order (time, triangle id) or a count.
+// Triangles binned by the bounding box they sweep during one step (the six positions of their
+// vertices at the start, x0, and at the end, x1: a triangle whose vertices move linearly stays
+// inside their convex hull). A particle path that meets the triangle lies in the box, so the
+// bounce-back only tests the triangles of the bins its own path's box covers (no all-pairs
+// search).
+// The bins are local to each membrane: a box of n0 x n1 x n2 bins of side b (nominally a/2)
+// around the union of its triangles' boxes, so the build and the bins' memory scale with the
+// membrane, not with the collision grid (no O(n_cells) pass per step), and a particle far from
+// every membrane is rejected by one box test per membrane without touching a bin. A membrane's
+// coordinates are continuous (a membrane is never cut by the periodic boundary; it need not lie
+// in the box); a point is looked up in its image nearest the
+// bin box's centre, unambiguous while the box extends less than half the periodic box along each
+// axis (checked at the build: a larger membrane stops the run). Column bins (nz = 1, z ignored)
+// serve the point-in-mesh test.
+// Per triangle the build also keeps its plane at x1 (unit normal) and the slab of that normal's
+// offsets that its six swept vertex positions span: the moving triangle never leaves the slab,
+// so a path whose ends are both on one side of the slab (beyond a pad) cannot meet it; two dot
+// products reject most candidates before the crossing cubic (moving_triangle.hpp).
+// Kernels (T triangles, B bins of all membranes): geometry (one thread per triangle), boxes (one
+// work item for all membranes, in triangle order: deterministic), zero (B), count (one thread
+// per triangle, one atomic per bin it covers, ~20), scan (B + 1), fill (one thread per triangle,
+// atomic cursor). The order of the triangles inside a bin is not fixed, and nothing depends on
+// it: every user takes a minimum with a total order (time, triangle id) or a count or a parity.
+#include <stdexcept>
+#include <string>
 #include "kernels/common/types.hpp"
 
 namespace mpcflow::coupling {
@@ -75,25 +89,73 @@ KOKKOS_INLINE_FUNCTION void for_each_bin(const Grid<Real>& g, Vec3<Real> lo, Vec
         f((math::imod(i0[2] + kz, g.nz) * g.ny + math::imod(i0[1] + ky, g.ny)) * g.nx + math::imod(i0[0] + kx, g.nx));
 }
 
+// One membrane's bin box: centre c (in the membrane's image), half extent (n b / 2), bins of
+// side 1 / inv_b, n[0..2] bins per axis (n[2] = 1 for columns), the first bin's index base.
+template <class Real> struct BinGrid {
+  Vec3<Real> c, half;
+  Real inv_b;
+  int n[3];
+  int base;
+};
+
 // Bins plus each triangle's swept geometry in one periodic image, computed once per build:
-// centre c and half extent e of its box, and its six vertex positions (a0, b0, c0, a1, b1, c1)
-// as offsets from c, so a user needs one min-image of c per triangle instead of six gathers.
+// centre c and half extent e of its box, its six vertex positions (a0, b0, c0, a1, b1, c1) as
+// offsets from c (a user needs one min-image of c per triangle instead of six gathers), and its
+// plane slab.
 template <class Real, class Space> struct TriangleBins {
   using mem = typename Space::memory_space;
-  View1<int, Space> offset;  // [n_cells + 1]
+  Kokkos::View<BinGrid<Real>*, mem> grid;    // per membrane
+  typename Kokkos::View<BinGrid<Real>*, mem>::HostMirror grid_host;
+  View1<int, Space> offset;  // [bins + 1]
   View1<int, Space> member;  // triangle ids grouped by bin
-  View1<int, Space> cursor;  // [n_cells] count / fill scratch
+  View1<int, Space> cursor;  // [bins] count / fill scratch
+  View1<int, Space> tri_membrane;                            // per triangle
   Kokkos::View<Real* [6], Kokkos::LayoutRight, mem> bounds;  // c, e
   Kokkos::View<Real* [18], Kokkos::LayoutRight, mem> shape;  // vertex offsets from c
+  Kokkos::View<Real* [5], Kokkos::LayoutRight, mem> plane;   // unit normal at x1, slab lo, hi (offsets from c)
+  Kokkos::View<int, mem> total{"coupling::bin_total"};
   Vec3<Real> L{0, 0, 0};  // the periodic box
+  int n_membranes = 0;
+  bool columns = false;
 
-  KOKKOS_INLINE_FUNCTION bool occupied(int c) const { return offset(c + 1) > offset(c); }
+  KOKKOS_INLINE_FUNCTION bool occupied(int b) const { return offset(b + 1) > offset(b); }
+  // Calls f(bin) for every bin of membrane m that the box of centre p, half extent h (any
+  // image) overlaps; columns: the z extent is ignored.
+  template <class F> KOKKOS_INLINE_FUNCTION void for_each_bin(int m, Vec3<Real> p, Vec3<Real> h, F&& f) const {
+    const BinGrid<Real> G = grid(m);
+    const Vec3<Real> rel = min_image(p - G.c, L) + G.half;
+    int k0[3], k1[3];
+    const int dims = columns ? 2 : 3;
+    for (int d = 0; d < dims; ++d) {
+      const Real lo = (rel[d] - h[d]) * G.inv_b, hi = (rel[d] + h[d]) * G.inv_b;
+      if (hi < Real(0) || lo >= Real(G.n[d])) return;
+      k0[d] = lo > Real(0) ? int(lo) : 0;
+      k1[d] = hi < Real(G.n[d] - 1) ? int(hi) : G.n[d] - 1;
+    }
+    if (columns) k0[2] = k1[2] = 0;
+    for (int kz = k0[2]; kz <= k1[2]; ++kz)
+      for (int ky = k0[1]; ky <= k1[1]; ++ky)
+        for (int kx = k0[0]; kx <= k1[0]; ++kx) f(G.base + (kz * G.n[1] + ky) * G.n[0] + kx);
+  }
+  // Whether the box of centre p, half extent h touches an occupied bin of any membrane.
+  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> p, Vec3<Real> h) const {
+    bool any = false;
+    for (int m = 0; m < n_membranes && !any; ++m) for_each_bin(m, p, h, [&](int b) { any = any || occupied(b); });
+    return any;
+  }
   // Whether triangle t's box meets the box of centre m, half extent h (any image); dc is then
   // the triangle's centre relative to m, in the image nearest it.
   KOKKOS_INLINE_FUNCTION bool overlaps(int t, Vec3<Real> m, Vec3<Real> h, Vec3<Real>& dc) const {
     dc = min_image(Vec3<Real>{bounds(t, 0), bounds(t, 1), bounds(t, 2)} - m, L);
     return math::fabs(dc.x) <= bounds(t, 3) + h.x && math::fabs(dc.y) <= bounds(t, 4) + h.y &&
            math::fabs(dc.z) <= bounds(t, 5) + h.z;
+  }
+  // Whether the segment from p to q (offsets from triangle t's centre) may meet the triangle's
+  // swept slab widened by pad on each side.
+  KOKKOS_INLINE_FUNCTION bool in_slab(int t, Vec3<Real> p, Vec3<Real> q, Real pad) const {
+    const Vec3<Real> n{plane(t, 0), plane(t, 1), plane(t, 2)};
+    const Real ep = dot(n, p), eq = dot(n, q);
+    return !((ep < plane(t, 3) - pad && eq < plane(t, 3) - pad) || (ep > plane(t, 4) + pad && eq > plane(t, 4) + pad));
   }
   // The triangle's vertices as offsets from a point o, given its centre relative to o.
   KOKKOS_INLINE_FUNCTION SweptTriangle<Real> relative(int t, Vec3<Real> c_rel) const {
@@ -103,30 +165,41 @@ template <class Real, class Space> struct TriangleBins {
 };
 
 // Rebuilds the bins for triangles `tri` moving from x0 to x1 (both unwrapped or not) in the
-// periodic box L. The bins are the cells of `grid`; a grid with nz = 1 gives columns along z
-// (every z maps to the one layer), as the point-in-mesh test uses.
-template <class Real, class Space, class TriView>
-void bin_triangles(const Space& space, TriangleBins<Real, Space>& bins, const TriView& tri,
-                   const Vec3View<Real, Space>& x0, const Vec3View<Real, Space>& x1, const Grid<Real>& grid,
-                   Vec3<Real> L) {
-  const int nc = grid.n_cells(), nt = int(tri.extent(0));
-  if (int(bins.offset.extent(0)) != nc + 1) {
-    bins.offset = View1<int, Space>("coupling::bin_offset", nc + 1);
-    bins.cursor = View1<int, Space>("coupling::bin_cursor", nc);
-  }
+// periodic box L: bins of side `bin` (enlarged for a membrane whose box would need more than
+// 32 bins per triangle), each triangle's box padded by `pad` (the round-off of the boxes), column
+// bins if `columns`. membrane_id: per vertex, n_membranes of them (at most 64). Runs on `run`, an
+// execution space that can access Space's memory (the pipeline passes a serial one on a host:
+// a few thousand items do not pay for a fork and join). The number of bins and entries is read
+// back by the host (a fence on a device).
+template <class Real, class Run, class Space, class TriView>
+void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriView& tri, const Vec3View<Real, Space>& x0,
+                   const Vec3View<Real, Space>& x1, const View1<int, Space>& membrane_id, int n_membranes, Vec3<Real> L,
+                   Real bin, Real pad, bool columns) {
+  using mem = typename Space::memory_space;
+  static_assert(Kokkos::SpaceAccessibility<Run, mem>::accessible, "bin_triangles: the run space cannot access the bins");
+  const int nt = int(tri.extent(0)), nm = n_membranes;
+  if (nm > 64) throw std::runtime_error("bin_triangles: " + std::to_string(nm) + " membranes, at most 64 supported");
   if (int(bins.bounds.extent(0)) != nt) {
     bins.bounds = decltype(bins.bounds)("coupling::bin_bounds", nt);
     bins.shape = decltype(bins.shape)("coupling::bin_shape", nt);
+    bins.plane = decltype(bins.plane)("coupling::bin_plane", nt);
+    bins.tri_membrane = View1<int, Space>("coupling::bin_tri_membrane", nt);
+  }
+  if (int(bins.grid.extent(0)) != nm) {
+    bins.grid = decltype(bins.grid)("coupling::bin_grid", nm);
+    bins.grid_host = Kokkos::create_mirror_view(bins.grid);
   }
   bins.L = L;
-  const auto cursor = bins.cursor;
-  const auto offset = bins.offset;
+  bins.n_membranes = nm;
+  bins.columns = columns;
   const auto bounds = bins.bounds;
   const auto shape = bins.shape;
-  const Grid<Real> g = grid;
-  Kokkos::deep_copy(space, cursor, 0);
+  const auto plane = bins.plane;
+  const auto tmem = bins.tri_membrane;
+  const auto grid = bins.grid;
+  const auto total = bins.total;
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("coupling::bin_count"), Kokkos::RangePolicy<Space>(space, 0, nt), KOKKOS_LAMBDA(const int t) {
+      MPCFLOW_LABEL("coupling::bin_geometry"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> o = load3(x0, tri(t, 0));
         const SweptTriangle<Real> st = swept_triangle(tri, x0, x1, t, o, L);
         const Box3<Real> b = bounding_box(st);
@@ -134,31 +207,120 @@ void bin_triangles(const Space& space, TriangleBins<Real, Space>& bins, const Tr
         const Vec3<Real> p[6] = {st.a0, st.b0, st.c0, st.a1, st.b1, st.c1};
         for (int d = 0; d < 3; ++d) {
           bounds(t, d) = cc[d];
-          bounds(t, 3 + d) = e[d];
+          bounds(t, 3 + d) = e[d] + pad;
         }
         for (int k = 0; k < 6; ++k)
           for (int d = 0; d < 3; ++d) shape(t, 3 * k + d) = p[k][d] - c[d];
-        // the fill pass recomputes the bins from the stored bounds: the same arithmetic
-        for_each_bin(g, cc - e, cc + e, [&](int cell) { Kokkos::atomic_increment(&cursor(cell)); });
-      });
-  int total = 0;
-  Kokkos::parallel_scan(
-      MPCFLOW_LABEL("coupling::bin_scan"), Kokkos::RangePolicy<Space>(space, 0, nc + 1),
-      KOKKOS_LAMBDA(const int c, int& sum, const bool final) {
-        const int k = c < nc ? cursor(c) : 0;
-        if (final) {
-          offset(c) = sum;
-          if (c < nc) cursor(c) = sum;
+        Vec3<Real> n = cross(st.b1 - st.a1, st.c1 - st.a1);
+        const Real len = norm(n);
+        Real lo = Real(-1e30), hi = Real(1e30);  // a degenerate triangle: never rejected
+        if (len > Real(0)) {
+          n = (Real(1) / len) * n;
+          lo = hi = dot(n, p[0] - c);
+          for (int k = 1; k < 6; ++k) {
+            const Real s = dot(n, p[k] - c);
+            lo = math::min(lo, s);
+            hi = math::max(hi, s);
+          }
         }
-        sum += k;
+        plane(t, 0) = n.x;
+        plane(t, 1) = n.y;
+        plane(t, 2) = n.z;
+        plane(t, 3) = lo;
+        plane(t, 4) = hi;
+        tmem(t) = membrane_id(tri(t, 0));
+      });
+  // each membrane's box: the union of its triangles' boxes (a membrane's coordinates are
+  // continuous, so its triangles' boxes are in one image; relative to its first triangle's)
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("coupling::bin_boxes"), Kokkos::RangePolicy<Run>(run, 0, 1), KOKKOS_LAMBDA(const int) {
+        constexpr int kMax = 64;
+        Vec3<Real> ref[kMax], lo[kMax], hi[kMax];
+        int count[kMax];
+        for (int m = 0; m < nm && m < kMax; ++m) count[m] = 0;
+        for (int t = 0; t < nt; ++t) {
+          const int m = tmem(t);
+          const Vec3<Real> cc{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
+          if (count[m]++ == 0) {
+            ref[m] = cc;
+            lo[m] = -e;
+            hi[m] = e;
+            continue;
+          }
+          const Vec3<Real> r = cc - ref[m];
+          for (int d = 0; d < 3; ++d) {
+            lo[m][d] = math::min(lo[m][d], r[d] - e[d]);
+            hi[m][d] = math::max(hi[m][d], r[d] + e[d]);
+          }
+        }
+        int base = 0;
+        for (int m = 0; m < nm; ++m) {
+          BinGrid<Real> G;
+          G.base = base;
+          if (count[m] == 0) {
+            G.c = G.half = Vec3<Real>{0, 0, 0};
+            G.inv_b = Real(1);
+            G.n[0] = G.n[1] = G.n[2] = 0;
+            grid(m) = G;
+            continue;
+          }
+          Real b = bin;
+          const Vec3<Real> ext = hi[m] - lo[m];
+          for (;;) {
+            for (int d = 0; d < 3; ++d) G.n[d] = 1 + int(ext[d] / b);
+            if (columns) G.n[2] = 1;
+            if (double(G.n[0]) * G.n[1] * G.n[2] <= 32.0 * count[m] + 64) break;
+            b *= Real(1.25);
+          }
+          G.inv_b = Real(1) / b;
+          for (int d = 0; d < 3; ++d) G.half[d] = Real(0.5) * b * Real(G.n[d]);
+          G.c = ref[m] + Real(0.5) * (lo[m] + hi[m]);
+          grid(m) = G;
+          base += G.n[0] * G.n[1] * G.n[2];
+        }
+        total() = base;
+      });
+  Kokkos::deep_copy(bins.grid_host, grid);
+  int n_bins = 0;
+  Kokkos::deep_copy(n_bins, total);
+  for (int m = 0; m < nm; ++m)
+    for (int d = 0; d < (columns ? 2 : 3); ++d)
+      if (2 * bins.grid_host(m).half[d] >= L[d])
+        throw std::runtime_error("membrane " + std::to_string(m) + " spans " + std::to_string(2 * double(bins.grid_host(m).half[d])) +
+                                 " along axis " + std::to_string(d) + ", not less than the periodic box (" +
+                                 std::to_string(double(L[d])) + "): make the box larger than twice the cell");
+  if (int(bins.offset.extent(0)) < n_bins + 1) {
+    bins.offset = View1<int, Space>("coupling::bin_offset", n_bins + n_bins / 4 + 1);
+    bins.cursor = View1<int, Space>("coupling::bin_cursor", n_bins + n_bins / 4 + 1);
+  }
+  const auto cursor = bins.cursor;
+  const auto offset = bins.offset;
+  const TriangleBins<Real, Space> B = bins;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("coupling::bin_zero"), Kokkos::RangePolicy<Run>(run, 0, n_bins), KOKKOS_LAMBDA(const int k) { cursor(k) = 0; });
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("coupling::bin_count"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
+        const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
+        B.for_each_bin(tmem(t), c, e, [&](int k) { Kokkos::atomic_increment(&cursor(k)); });
+      });
+  int entries = 0;
+  Kokkos::parallel_scan(
+      MPCFLOW_LABEL("coupling::bin_scan"), Kokkos::RangePolicy<Run>(run, 0, n_bins + 1),
+      KOKKOS_LAMBDA(const int k, int& sum, const bool final) {
+        const int n = k < n_bins ? cursor(k) : 0;
+        if (final) {
+          offset(k) = sum;
+          if (k < n_bins) cursor(k) = sum;
+        }
+        sum += n;
       },
-      total);
-  if (int(bins.member.extent(0)) < total) bins.member = View1<int, Space>("coupling::bin_member", total + total / 4 + 16);
+      entries);
+  if (int(bins.member.extent(0)) < entries) bins.member = View1<int, Space>("coupling::bin_member", entries + entries / 4 + 16);
   const auto member = bins.member;
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("coupling::bin_fill"), Kokkos::RangePolicy<Space>(space, 0, nt), KOKKOS_LAMBDA(const int t) {
+      MPCFLOW_LABEL("coupling::bin_fill"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
-        for_each_bin(g, c - e, c + e, [&](int cell) { member(Kokkos::atomic_fetch_add(&cursor(cell), 1)) = t; });
+        B.for_each_bin(tmem(t), c, e, [&](int k) { member(Kokkos::atomic_fetch_add(&cursor(k), 1)) = t; });
       });
 }
 }  // namespace mpcflow::coupling

@@ -12,8 +12,8 @@
 
 namespace mpcflow::coupling {
 // Cell of an unwrapped position in the grid shifted by s.
-template <class Real, class Exec> struct VertexCellOf {
-  Vec3View<Real, Exec> x;
+template <class Real, class XV> struct VertexCellOf {
+  XV x;
   Vec3<Real> s;
   Grid<Real> g;
   KOKKOS_INLINE_FUNCTION int operator()(const int i) const {
@@ -24,11 +24,12 @@ template <class Real, class Exec> struct VertexCellOf {
   }
 };
 
-// The vertices' cell list for the grid shifted by s (members in increasing vertex index).
-template <class Real, class Exec>
-void build_vertex_cell_list(const Exec& exec, const Vec3View<Real, Exec>& x, Vec3<Real> s, const Grid<Real>& grid,
+// The vertices' cell list for the grid shifted by s (members in increasing vertex index), built
+// on `exec` (the pipeline passes a serial space on a host; x may live in any space it can read).
+template <class Real, class Exec, class XV>
+void build_vertex_cell_list(const Exec& exec, const XV& x, Vec3<Real> s, const Grid<Real>& grid,
                             solvent::CellList<Exec>& cl) {
-  solvent::count_cells(exec, int(x.extent(0)), cl, VertexCellOf<Real, Exec>{x, s, grid});
+  solvent::count_cells(exec, int(x.extent(0)), cl, VertexCellOf<Real, XV>{x, s, grid});
   solvent::finish_cell_list(exec, cl);
 }
 
@@ -38,7 +39,8 @@ template <class Real, class Exec> struct VertexMembers {
   Vec3View<Real, Exec> v;
   View1<int, Exec> offset, members;
   Real m;
-  VertexMembers(const Vec3View<Real, Exec>& vel, const solvent::CellList<Exec>& cl, Real vertex_mass)
+  template <class ListSpace>
+  VertexMembers(const Vec3View<Real, Exec>& vel, const solvent::CellList<ListSpace>& cl, Real vertex_mass)
       : v(vel), offset(cl.offset), members(cl.members), m(vertex_mass) {}
   KOKKOS_INLINE_FUNCTION int begin(int c) const { return offset(c); }
   KOKKOS_INLINE_FUNCTION int end(int c) const { return offset(c + 1); }

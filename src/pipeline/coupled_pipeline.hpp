@@ -17,6 +17,7 @@
 #include <iomanip>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 #include <Kokkos_Timer.hpp>
 #include "kernels/coupling/flip_veto.hpp"
 #include "kernels/coupling/leak_check.hpp"
@@ -39,6 +40,14 @@ struct CouplingCounts {
 
 template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline final : public Pipeline {
   using mem = typename Exec::memory_space;
+  // Where the membrane-sized work runs (the membrane engine, triangle bins, impulse fold, vertex
+  // cell list, vertex-wall check: a few thousand items): serially on a host backend, where the
+  // fork and join of the thread team and the membrane's team barriers (~40 per step) cost more
+  // than the work, and on a loaded machine a whole time slice each time a thread of the team is
+  // descheduled (bench/RESULTS.md, "Coupled step"); the device itself on a GPU. The solvent
+  // kernels run on Exec. Cost: on a quiet host one cell's membrane step does not use the second
+  // thread (~0.1 ms per step), and several cells run one after another.
+  using Small = std::conditional_t<Kokkos::SpaceAccessibility<Kokkos::HostSpace, mem>::accessible, Kokkos::Serial, Exec>;
 
  public:
   CoupledPipeline(const Scene& s, const Wall& wall, observables::ProfileGeometry<Real> profile, int n_bins)
@@ -71,18 +80,17 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     model_.gamma = 0;
     model_.kBT = s.solvent.kT;
     model_.box_z = s.box.lz;
-    ms_ = MembraneState<Real, Exec>::from_mesh(mesh, std::vector<double>(mesh.n_membranes(), section_.volume), s.box.lz);
+    ms_ = MembraneState<Real, Small>::from_mesh(mesh, std::vector<double>(mesh.n_membranes(), section_.volume), s.box.lz);
     network_pending_ = model_.spring_network && section_.network_step > 0;
     if (network_pending_) model_.spring_network = false;
     else if (model_.spring_network) ms_.freeze_spring_network();
-    dyn_ = std::make_unique<MembraneDynamics<Real, Exec>>(model_, ms_);
+    dyn_ = std::make_unique<MembraneDynamics<Real, Small>>(model_, ms_);
     dyn_->compute_forces(ms_);
-    vertex_cells_ = solvent::CellList<Exec>(ms_.n_vertices(), grid_.n_cells(), 0);
+    vertex_cells_ = solvent::CellList<Small>(ms_.n_vertices(), grid_.n_cells(), solvent::default_chunks<Small>() > 0 ? 1 : 0);
     bounce_.p = coupling::BounceParams<Real>::defaults(Real(1));
     bounce_.hits = coupling::HitBuffer<Real, Exec>(std::max(4096, 16 * int(ms_.topo.triangles.extent(0))));
-    bounce_.m.grid = grid_;
     // labels: inside membrane k or outside (-1), by the point-in-mesh test at the start
-    coupling::build_mesh_inside(Exec(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    coupling::build_mesh_inside(Small(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     coupling::label_particles(Exec(), state_.x, label_, inside_);
     Kokkos::fence();
   }
@@ -104,18 +112,17 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       bounce_.m.x0 = ms_.x0;
       bounce_.m.x1 = ms_.x;
       stage_(1, [&] {
-        coupling::bin_triangles(exec, bounce_.m.bins, tri, ms_.x0, ms_.x, grid_, coupling::box_of(grid_));
+        coupling::bin_triangles(Small(), bounce_.m.bins, tri, ms_.x0, ms_.x, ms_.membrane_id, ms_.n_membranes(),
+                                coupling::box_of(grid_), Real(0.5) * grid_.a, bounce_.p.push, false);
         coupling::stream_bounce_back_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
                                                state_.cells);
       });
       stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
       stage_(3, [&] {
-        int n_hits = 0;
-        Kokkos::deep_copy(n_hits, Kokkos::subview(bounce_.hits.stats, 0));
-        counts_.bounces += n_hits;
-        const int lost = coupling::apply_bounce_impulses(exec, bounce_.hits, tri, ms_.v, Real(model_.mass));
-        if (lost > 0)
-          throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(n_hits) +
+        const auto b = coupling::apply_bounce_impulses(Small(), bounce_.hits, tri, ms_.v, Real(model_.mass));
+        counts_.bounces += b.hits;
+        if (b.lost > 0)
+          throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(b.hits) +
                                  " membrane bounces overflowed the hit buffer of " +
                                  std::to_string(bounce_.hits.capacity()) + " (solvent too fast near the membrane?)");
       });
@@ -130,7 +137,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     }
     collide_.step = step;
     stage_(6, [&] {
-      coupling::build_vertex_cell_list(exec, ms_.x, shift_, grid_, vertex_cells_);
+      coupling::build_vertex_cell_list(Small(), ms_.x, shift_, grid_, vertex_cells_);
       solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
                                                  coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
     });
@@ -218,6 +225,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
   const CouplingCounts& counts() const { return counts_; }
+  // The state, for the benchmarks' fixtures (bench/coupling_bench.cpp).
+  const SolventState<Real, Exec>& solvent() const { return state_; }
+  const MembraneState<Real, Small>& membrane() const { return ms_; }
   // Per label (-1 outside, then membranes 0, 1, ...): how many solvent particles carry it.
   std::vector<int64_t> label_census() const {
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), label_);
@@ -229,7 +239,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   int label_mismatches() {
     const Exec exec;
     View1<int, Exec> fresh("coupling::fresh_label", state_.size());
-    coupling::build_mesh_inside(exec, inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    coupling::build_mesh_inside(Small(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     coupling::label_particles(exec, state_.x, fresh, inside_);
     int bad = 0;
     const auto lab = label_;
@@ -243,9 +253,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   void leak_check() {
     const Exec exec;
     const auto tri = ms_.topo.triangles;
-    coupling::build_mesh_inside(exec, inside_, tri, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
+    coupling::build_mesh_inside(Small(), inside_, tri, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     // the bins at the final positions and bonds (flips changed the bounce-back's triangles)
-    coupling::bin_triangles(exec, near_, tri, ms_.x, ms_.x, grid_, coupling::box_of(grid_));
+    coupling::bin_triangles(Small(), near_, tri, ms_.x, ms_.x, ms_.membrane_id, ms_.n_membranes(), coupling::box_of(grid_),
+                            Real(0.5) * grid_.a, bounce_.p.push, false);
     const auto c = coupling::check_leaks(exec, state_.x, label_, state_.cells, shift_, grid_, inside_, near_, bounce_.p.push);
     counts_.leaks += c.wrong;
     counts_.not_restored += c.wrong - c.restored;
@@ -268,7 +279,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     const Real lz = grid_.Lz();
     int out = 0;
     Kokkos::parallel_reduce(
-        "coupling::vertices_beyond_wall", Kokkos::RangePolicy<Exec>(0, ms_.n_vertices()),
+        "coupling::vertices_beyond_wall", Kokkos::RangePolicy<Small>(0, ms_.n_vertices()),
         KOKKOS_LAMBDA(const int i, int& n) {
           Vec3<Real> r = load3(x, i);
           r.z = math::wrap(r.z, lz);
@@ -321,10 +332,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   StageTimer stage_;
   Kokkos::View<int, mem> escaped_{"mpcflow::escaped"};
   MembraneModel model_;
-  MembraneState<Real, Exec> ms_;
-  std::unique_ptr<MembraneDynamics<Real, Exec>> dyn_;
+  MembraneState<Real, Small> ms_;
+  std::unique_ptr<MembraneDynamics<Real, Small>> dyn_;
   bool network_pending_ = false;
-  solvent::CellList<Exec> vertex_cells_;
+  solvent::CellList<Small> vertex_cells_;
   coupling::MembraneBounce<Real, Exec, Wall> bounce_;
   coupling::MeshInside<Real, Exec> inside_;
   coupling::TriangleBins<Real, Exec> near_;
