@@ -6,10 +6,10 @@
 #include <iomanip>
 #include <sstream>
 #include <Kokkos_Core.hpp>
-#include "src/analysis/bending_calibration.hpp"
-#include "src/io/atomic_file.hpp"
 #include "src/io/flow_field_vti.hpp"
 #include "src/scene/scene_warnings.hpp"
+#include "src/analysis/bending_calibration.hpp"
+#include "src/io/atomic_file.hpp"
 
 namespace mpcflow::io {
 namespace {
