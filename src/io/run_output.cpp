@@ -6,11 +6,11 @@
 #include <iomanip>
 #include <sstream>
 #include <Kokkos_Core.hpp>
-#include "src/analysis/bending_calibration.hpp"
-#include "src/io/atomic_file.hpp"
 #include "src/io/flow_field_vti.hpp"
 #include "src/scene/flow_drive.hpp"
 #include "src/scene/scene_warnings.hpp"
+#include "src/analysis/bending_calibration.hpp"
+#include "src/io/atomic_file.hpp"
 
 namespace mpcflow::io {
 namespace {
