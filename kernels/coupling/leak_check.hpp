@@ -58,13 +58,13 @@ template <class Real, class Space> struct MeshInside {
   KOKKOS_INLINE_FUNCTION int operator()(Vec3<Real> p) const {
     for (int m = 0; m < columns.n_membranes; ++m) {
       // the point and the triangles in their images nearest the membrane's box centre
-      const Vec3<Real> cm = columns.grid(m).c, pc = min_image(p - cm, columns.L);
+      const Vec3<Real> cm = columns.grid(m).c, pc = min_image(p - cm, columns.L, columns.inv_L);
       bool odd = false;
       columns.for_each_bin(m, p, Vec3<Real>{0, 0, 0}, [&](int c) {
         for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {
           const int t = columns.member(k);
           const Vec3<Real> tc{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)};
-          const Vec3<Real> dc = min_image(tc - cm, columns.L) - pc;
+          const Vec3<Real> dc = min_image(tc - cm, columns.L, columns.inv_L) - pc;
           if (math::fabs(dc.x) > columns.bounds(t, 3) || math::fabs(dc.y) > columns.bounds(t, 4)) continue;
           const SweptTriangle<Real> s = columns.relative(t, dc);
           odd = odd != ray_crosses(s.a0, s.b0, s.c0);

@@ -81,7 +81,7 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   // Whether the particle's flight over the step may come near a triangle: the box of its chord
   // r -> r + d touches an occupied bin; if the chord leaves the wall, the reflected flight
   // (speed at most |u| + |g| h) anywhere within (|u| + |g| h) h of r does.
-  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> u, const Wall& wall, Real h, Real g) const {
+  KOKKOS_FORCEINLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> u, const Wall& wall, Real h, Real g) const {
     const Vec3<Real> d{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h};
     if (walls::has_wall<Wall>::value && !wall.inside(r + d)) {
       const Real reach = (norm(u) + math::fabs(g) * h) * h;
@@ -92,11 +92,16 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   }
 
   // One particle's step of length h under gravity g along z, with wall and membrane.
-  KOKKOS_INLINE_FUNCTION void stream(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
+  // (inlined into the stream's loop: most particles take the plain stream)
+  KOKKOS_FORCEINLINE_FUNCTION void stream(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
     if (!near(r, u, wall, h, g)) {
       solvent::stream_one(r, u, wall, h, g);
       return;
     }
+    stream_near(i, r, u, wall, h, g);
+  }
+  // The step in segments of a particle that may meet a triangle.
+  KOKKOS_INLINE_FUNCTION void stream_near(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
     Real t0 = Real(0);
     int n_hit = 0, n_wall = 0;
     for (;;) {

@@ -24,6 +24,7 @@
 // it: every user takes a minimum with a total order (time, triangle id) or a count or a parity.
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include "kernels/common/types.hpp"
 
 namespace mpcflow::coupling {
@@ -35,6 +36,12 @@ template <class Real> KOKKOS_INLINE_FUNCTION Vec3<Real> min_image(Vec3<Real> d, 
   return {min_image(d.x, L.x), min_image(d.y, L.y), min_image(d.z, L.z)};
 }
 template <class Real> KOKKOS_INLINE_FUNCTION Vec3<Real> box_of(const Grid<Real>& g) { return {g.Lx(), g.Ly(), g.Lz()}; }
+// The same with the box's inverse precomputed (a product instead of a division): bitwise the
+// same result except where x / L + 1/2 is within an ulp of an integer (|x| = L/2, either image).
+template <class Real> KOKKOS_INLINE_FUNCTION Vec3<Real> min_image(Vec3<Real> d, Vec3<Real> L, Vec3<Real> inv_L) {
+  return {d.x - L.x * math::floor(d.x * inv_L.x + Real(0.5)), d.y - L.y * math::floor(d.y * inv_L.y + Real(0.5)),
+          d.z - L.z * math::floor(d.z * inv_L.z + Real(0.5))};
+}
 
 // A triangle's six vertex positions (start and end of the step) as offsets from a reference
 // point `o`, all in one periodic image of the box L: vertex a at the start nearest o, the
@@ -114,7 +121,7 @@ template <class Real, class Space> struct TriangleBins {
   Kokkos::View<Real* [18], Kokkos::LayoutRight, mem> shape;  // vertex offsets from c
   Kokkos::View<Real* [5], Kokkos::LayoutRight, mem> plane;   // unit normal at x1, slab lo, hi (offsets from c)
   Kokkos::View<int, mem> total{"coupling::bin_total"};
-  Vec3<Real> L{0, 0, 0};  // the periodic box
+  Vec3<Real> L{0, 0, 0}, inv_L{0, 0, 0};  // the periodic box
   int n_membranes = 0;
   bool columns = false;
 
@@ -122,8 +129,8 @@ template <class Real, class Space> struct TriangleBins {
   // Calls f(bin) for every bin of membrane m that the box of centre p, half extent h (any
   // image) overlaps; columns: the z extent is ignored.
   template <class F> KOKKOS_INLINE_FUNCTION void for_each_bin(int m, Vec3<Real> p, Vec3<Real> h, F&& f) const {
-    const BinGrid<Real> G = grid(m);
-    const Vec3<Real> rel = min_image(p - G.c, L) + G.half;
+    const BinGrid<Real>& G = grid(m);
+    const Vec3<Real> rel = min_image(p - G.c, L, inv_L) + G.half;
     int k0[3], k1[3];
     const int dims = columns ? 2 : 3;
     for (int d = 0; d < dims; ++d) {
@@ -137,16 +144,27 @@ template <class Real, class Space> struct TriangleBins {
       for (int ky = k0[1]; ky <= k1[1]; ++ky)
         for (int kx = k0[0]; kx <= k1[0]; ++kx) f(G.base + (kz * G.n[1] + ky) * G.n[0] + kx);
   }
+  // Whether the box of centre p, half extent h meets membrane m's bin box (z first: along the
+  // capillary most particles are rejected there).
+  KOKKOS_FORCEINLINE_FUNCTION bool meets_box(int m, Vec3<Real> p, Vec3<Real> h) const {
+    const BinGrid<Real>& G = grid(m);
+    for (int d = columns ? 1 : 2; d >= 0; --d) {
+      const Real x = p[d] - G.c[d];
+      if (math::fabs(x - L[d] * math::floor(x * inv_L[d] + Real(0.5))) > G.half[d] + h[d]) return false;
+    }
+    return true;
+  }
   // Whether the box of centre p, half extent h touches an occupied bin of any membrane.
-  KOKKOS_INLINE_FUNCTION bool near(Vec3<Real> p, Vec3<Real> h) const {
+  KOKKOS_FORCEINLINE_FUNCTION bool near(Vec3<Real> p, Vec3<Real> h) const {
     bool any = false;
-    for (int m = 0; m < n_membranes && !any; ++m) for_each_bin(m, p, h, [&](int b) { any = any || occupied(b); });
+    for (int m = 0; m < n_membranes && !any; ++m)
+      if (meets_box(m, p, h)) for_each_bin(m, p, h, [&](int b) { any = any || occupied(b); });
     return any;
   }
   // Whether triangle t's box meets the box of centre m, half extent h (any image); dc is then
   // the triangle's centre relative to m, in the image nearest it.
   KOKKOS_INLINE_FUNCTION bool overlaps(int t, Vec3<Real> m, Vec3<Real> h, Vec3<Real>& dc) const {
-    dc = min_image(Vec3<Real>{bounds(t, 0), bounds(t, 1), bounds(t, 2)} - m, L);
+    dc = min_image(Vec3<Real>{bounds(t, 0), bounds(t, 1), bounds(t, 2)} - m, L, inv_L);
     return math::fabs(dc.x) <= bounds(t, 3) + h.x && math::fabs(dc.y) <= bounds(t, 4) + h.y &&
            math::fabs(dc.z) <= bounds(t, 5) + h.z;
   }
@@ -190,6 +208,7 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
     bins.grid_host = Kokkos::create_mirror_view(bins.grid);
   }
   bins.L = L;
+  bins.inv_L = {Real(1) / L.x, Real(1) / L.y, Real(1) / L.z};
   bins.n_membranes = nm;
   bins.columns = columns;
   const auto bounds = bins.bounds;
@@ -296,12 +315,16 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   const auto cursor = bins.cursor;
   const auto offset = bins.offset;
   const TriangleBins<Real, Space> B = bins;
+  constexpr bool serial = std::is_same<Run, Kokkos::Serial>::value;  // one thread: no atomics needed
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_zero"), Kokkos::RangePolicy<Run>(run, 0, n_bins), KOKKOS_LAMBDA(const int k) { cursor(k) = 0; });
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_count"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
-        B.for_each_bin(tmem(t), c, e, [&](int k) { Kokkos::atomic_increment(&cursor(k)); });
+        B.for_each_bin(tmem(t), c, e, [&](int k) {
+          if constexpr (serial) ++cursor(k);
+          else Kokkos::atomic_increment(&cursor(k));
+        });
       });
   int entries = 0;
   Kokkos::parallel_scan(
@@ -320,7 +343,10 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_fill"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
-        B.for_each_bin(tmem(t), c, e, [&](int k) { member(Kokkos::atomic_fetch_add(&cursor(k), 1)) = t; });
+        B.for_each_bin(tmem(t), c, e, [&](int k) {
+          if constexpr (serial) member(cursor(k)++) = t;
+          else member(Kokkos::atomic_fetch_add(&cursor(k), 1)) = t;
+        });
       });
 }
 }  // namespace mpcflow::coupling
