@@ -19,8 +19,8 @@
 // products reject most candidates before the crossing cubic (moving_triangle.hpp).
 // Kernels (T triangles, B bins of all membranes): geometry (one thread per triangle), boxes (one
 // work item for all membranes, in triangle order: deterministic), zero (B), count (one thread
-// per triangle, one atomic per bin it covers, ~20), scan (B + 1), fill (one thread per triangle,
-// atomic cursor). The order of the triangles inside a bin is not fixed, and nothing depends on
+// per triangle, one increment per bin it covers, ~20; atomic unless run serially), scan (B + 1),
+// fill (one thread per triangle, cursor as the count). The order of the triangles inside a bin is not fixed, and nothing depends on
 // it: every user takes a minimum with a total order (time, triangle id) or a count or a parity.
 #include <stdexcept>
 #include <string>
