@@ -105,7 +105,9 @@ TEST(Scene, MeanVelocitySetsGravityThroughPoiseuille) {
   EXPECT_EQ(j.at("vm_tau_over_Rcap_input"), 52.0);
   EXPECT_EQ(j.at("gravity"), s.solvent.gravity);
   EXPECT_NE(s.toml.find("# derived by mpcflow: solvent.gravity = 0.01015625"), std::string::npos) << s.toml;
-  EXPECT_EQ(load_scene("", {}, s.toml).solvent.gravity, s.solvent.gravity);
+  const Scene again = load_scene("", {}, s.toml);
+  EXPECT_EQ(again.solvent.gravity, s.solvent.gravity);
+  EXPECT_EQ(again.toml, s.toml);  // the text a resumed run writes into its checkpoint: the same bytes
   // a gravity-driven cylinder scene records its drive too, without the input value
   const auto jg = flow_drive_json(load_scene("", {"solvent.gravity=0.01"}, base));
   EXPECT_EQ(jg.at("source"), "solvent.gravity");
