@@ -149,7 +149,9 @@ TEST(CoupledScene, KeysValidated) {
   p->advance(0);
   EXPECT_EQ(p->n_particles(), f.n_particles() + 42);
   std::filesystem::remove(vtp);
-  // a membrane (r = 1.79 from the axis) too wide for the capillary with one cell of clearance
-  EXPECT_NE(error_of({"wall.radius=2.4"}).find("'wall.radius' = 2.4"), std::string::npos);
-  EXPECT_EQ(error_of({"wall.radius=2.8"}), "");
+  // a membrane (r = 1.79 from the axis) too wide for the capillary with a clearance of a/4
+  const std::string narrow = error_of({"wall.radius=2.0"});
+  EXPECT_NE(narrow.find("'wall.radius' = 2.0"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("from the axis"), std::string::npos) << narrow;
+  EXPECT_EQ(error_of({"wall.radius=2.1"}), "");
 }
