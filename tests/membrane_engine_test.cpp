@@ -57,7 +57,9 @@ TEST(MembraneNeighbourList, MatchesBruteForceAndRebuildsOnDisplacement) {
   append_membrane(mesh, test::distorted_sphere(92, 1.0, 0.08, 32), {1.5, 0.0, 0.0});  // overlapping: not listed
   const std::vector<double> v0{70.0, 30.0};
   auto s = MembraneState<double>::from_mesh(mesh, v0);
-  MembraneForces<double> forces(p.model, s);
+  MembraneModel model = p.model;
+  model.cross_repulsion = false;  // the overlap between the membranes is the point here
+  MembraneForces<double> forces(model, s);
   const double rc = p.model.l_c1 + p.model.list_skin * p.model.bond_length;
   forces.compute(s);
   EXPECT_EQ(device_list(forces), as_sets(reference::neighbour_list_reference(test::to_ref(s.to_mesh()), rc)));
@@ -82,9 +84,15 @@ TEST(MembraneNeighbourList, MatchesBruteForceAndRebuildsOnDisplacement) {
 // double within 1e-9 of the largest value (forces differ from the reference only in summation
 // order, see MembraneForce.MatchesReference; the kicks are the same arithmetic).
 TEST(MembraneIntegratorSubstep, MatchesReference) {
+  // three substeps in one launch (the second and third kick-drifts fused into the force
+  // passes) against membrane_substeps_reference; two overlapping membranes, so the repulsion
+  // between them (held over the launch in both) acts
   Soft p;
   p.model.gamma = 0;
-  auto s = MembraneState<double>::from_mesh(p.mesh, p.v0);
+  MembraneMesh mesh = p.mesh;
+  append_membrane(mesh, test::distorted_sphere(92, 1.0, 0.08, 32), {6.3, 0.0, 0.0});  // surfaces ~0.5 apart
+  const std::vector<double> v0{70.0, 30.0};
+  auto s = MembraneState<double>::from_mesh(mesh, v0);
   std::vector<Vec> v(s.n_vertices());
   auto hv = Kokkos::create_mirror_view(s.v);
   for (int i = 0; i < s.n_vertices(); ++i) {
@@ -94,9 +102,13 @@ TEST(MembraneIntegratorSubstep, MatchesReference) {
   Kokkos::deep_copy(s.v, hv);
   MembraneDynamics<double> dyn(p.model, s);
   dyn.compute_forces(s);
-  dyn.substep(s);
-  auto rm = test::to_ref(p.mesh);
-  reference::velocity_verlet_substep_reference(rm, v, p.ref(), p.model.dt, p.model.mass);
+  auto rm = test::to_ref(mesh);
+  reference::RefModel rp = p.ref();
+  rp.V0 = v0;
+  rp.cross = true;
+  ASSERT_GT(reference::cross_membrane_force_reference(rm, rp.tether, 0.0).energy, 0.0) << "the membranes must touch";
+  dyn.integrator().run(s, dyn.forces(), 3, true);
+  reference::membrane_substeps_reference(rm, v, rp, p.model.dt, p.model.mass, 3);
   EXPECT_LT(test::max_rel_diff(test::to_host(s.x), rm.x), 1e-12);
   EXPECT_LT(test::max_rel_diff(test::to_host(s.v), v), 1e-9);
 }

@@ -105,3 +105,22 @@ TEST(MembraneScene, EffectiveKappaOnlyWhereMeasured) {
   EXPECT_FALSE(analysis::measured_kappa_ratio(501, 407.0, 20.0).has_value());
   EXPECT_FALSE(analysis::measured_kappa_ratio(500, 200.0, 20.0).has_value());
 }
+
+// Any N in range runs from the default start (oblate 0.7): N = 2000 at the default area 407
+// (bonds 0.5 a) and at area 1628 (the N = 500 bond, ~1 a) for 300 steps of rbc_relax. The
+// equal-area oblate map keeps the initial bonds within (l_min, l_max) = (0.67, 1.4) b at any
+// N (a z-scaling put 64 bonds beyond l_max at N = 2000 and stopped the run at step 0).
+TEST(MembraneScene, TwoThousandVerticesRunFromTheDefaultStart) {
+  for (const auto& [area, volume] : {std::pair<const char*, const char*>{"407", "450"}, {"1628", "3600"}}) {
+    const Scene s = load_scene(std::string(MPCFLOW_SOURCE_DIR) + "/configs/rbc_relax.toml",
+                               {"membrane.vertices=2000", std::string("membrane.area=") + area,
+                                std::string("membrane.volume=") + volume, "run.warmup=0", "run.steps=300",
+                                "run.sample_every=100", "run.blocks=3", "membrane.snapshot_every=0"},
+                               "");
+    auto pipe = make_serial_pipeline(s);
+    RunResult r;
+    ASSERT_NO_THROW(r = run_scene(s, *pipe)) << "area " << area;
+    ASSERT_EQ(r.membranes.size(), 1u);
+    EXPECT_NEAR(r.membranes[0].area.value, std::stod(area), 0.02 * std::stod(area)) << "area " << area;
+  }
+}

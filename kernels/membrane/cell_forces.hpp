@@ -1,41 +1,50 @@
 #pragma once
 // All force terms of one membrane in one team (docs/physics.md §6), for the league-over-membranes
 // kernels of membrane_substeps.hpp: the work of a cell stays in one team (on a CPU one or a few
-// threads, its ~100 KB of state in their cache), so many cells cost linearly and a cell pays
-// no fork/join per term. Passes, separated by team barriers:
-//   list      excluded-volume neighbour list (all pairs of the membrane closer than
-//             l_c1 + skin), rebuilt only when two vertices may have closed the skin: when
-//             2 max_i |(x_i - xl_i) - (x_0 - xl_0)| > skin (xl = positions at the last build,
-//             vertex 0 the membrane's first: a common translation never triggers a rebuild).
-//             Build: the vertices sorted along the axis of the largest extent (insertion sort
-//             from the previous order, nearly linear), then each vertex scans its sorted
-//             neighbourhood while the axis distance is below the cutoff (sweep and prune).
+// threads, its ~60 KB of state in their cache), so many cells cost linearly and a cell pays
+// no fork/join per term. Four passes, each a loop over triangles or a gather over vertices (no
+// atomics, fixed order: bitwise the same on every backend, thread count and team size),
+// separated by the only four team barriers of a force evaluation:
 //   triangle  per triangle once: normal n = (r1 - r0) x (r2 - r0) (|n| = 2S for all three
 //             corners), the three cotangents cot_k = (u.w)/|n| and their gradients with respect
 //             to the two other corners, the area factor k_S (S - S0) / (2|n|), (k_S/2)(S - S0)^2,
 //             and the signed volume r0.(r1 x r2) relative to the membrane's first vertex.
-//   volume    V_m = (1/6) sum_t in triangle order (one thread: the same on every backend).
-//   curvature per vertex, a gather over its ring of the stored cotangents:
-//             L_i = sum_j w_ij (r_i - r_j), sigma_i = (1/4) sum_j w_ij r_ij^2,
-//             A_i = kappa L_i / sigma_i, B_i = kappa |L_i|^2 / (2 sigma_i^2) (bending_force.hpp).
+//   vertex    per vertex, over its ring: L_i = sum_j w_ij (r_i - r_j), sigma_i = (1/4) sum_j
+//             w_ij r_ij^2 from the stored cotangents, A_i = kappa L_i / sigma_i,
+//             B_i = kappa |L_i|^2 / (2 sigma_i^2) (bending_force.hpp); tether attraction and the
+//             bond-length check (ring), repulsion (list; other membranes' from f_ext,
+//             cross_membrane_force.hpp), springs, the vertex wall
+//             (kernels/coupling/vertex_wall.hpp): a partial force and energy. A team
+//             max-reduction of the displacements since the list was built (which is the pass's
+//             barrier) says whether the list still holds; if not, the list is rebuilt and the
+//             pass repeated (every few substeps).
 //   corner    per triangle once: the bending force on each corner from the three angles of this
 //             triangle (chain rule through the stored cotangent gradients, bending_force.hpp)
 //             plus the area force -k_S (S - S0) dS/dr; 9 reals.
-//   force     per vertex, a gather: its corners' forces, the volume force, tether attraction
-//             (bonds), repulsion (list), springs; writes f and e (no atomics, fixed order:
-//             bitwise the same on every backend, thread count and team size). Optionally the
-//             closing half kick v += (dt/2m) f and the stability check of the vertex
-//             (stability_check.hpp), whose lowest failing vertex per membrane is kept as
-//             8 * (vertex - first vertex) + reason.
+//   gather    V_m = (1/6) sum_t in triangle order (every thread the same sum: no barrier),
+//             then per vertex: its partial force + its corners' forces + the volume force
+//             -k_V (V - V0) dV/dr; writes f and e. With a kick, the closing half kick
+//             v += (dt/2m) f and the stability check (stability_check.hpp), whose lowest
+//             failing vertex per membrane is kept as 8 * (vertex - first vertex) + reason; and
+//             with a next substep, that substep's kick and drift (langevin_verlet.hpp) on the
+//             vertex's own x, v (the gather reads no other vertex's position).
+// Excluded-volume list: all pairs of the membrane closer than l_c1 + skin, rebuilt when
+// 2 max_i |(x_i - xl_i) - (x_0 - xl_0)| > skin (xl = positions at the last build, vertex 0 the
+// membrane's first: a common translation never triggers a rebuild). Build: the vertices sorted
+// along the axis of the largest extent (insertion sort from the previous order, nearly
+// linear), then each vertex scans its sorted neighbourhood while the axis distance is below the
+// cutoff (sweep and prune).
 // Each term can be switched off (a bit mask), so one term alone gives the forces the
 // diagnosis and the tests need.
+#include "kernels/coupling/vertex_wall.hpp"
 #include "kernels/membrane/bending_force.hpp"
+#include "kernels/membrane/langevin_verlet.hpp"
 #include "kernels/membrane/spring_network_force.hpp"
 #include "kernels/membrane/stability_check.hpp"
 #include "kernels/membrane/tether_force.hpp"
 
 namespace mpcflow::membrane {
-enum TermBit : unsigned { kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8 };
+enum TermBit : unsigned { kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8, kWallBit = 16 };
 constexpr int kTriData = 36;   // per triangle: see the slots below
 constexpr int kMaxList = 64;   // list entries per vertex: more cannot fit within l_c1 + skin
                                // at mutual distances > l_min (a packing bound)
@@ -51,13 +60,15 @@ template <class Real> struct CellForceParams {
   Real kappa, k_S, S0, k_V, k_el;
   Real skin;
   unsigned terms;
+  coupling::VertexWall<Real> wall;
+  bool cross = false;  // add the other membranes' repulsion f_ext, e_ext (cross_membrane_force.hpp)
 };
 
 template <class Real, class Space> struct CellForceScratch {
   using mem = typename Space::memory_space;
   Kokkos::View<Real* [kTriData], Kokkos::LayoutRight, mem> tri;
-  Vec3View<Real, Space> A, x_list;
-  View1<Real, Space> B, e_bend;
+  Vec3View<Real, Space> A, x_list, f_vertex, f_ext;       // f_vertex, e_vertex: the vertex pass's share
+  View1<Real, Space> B, e_vertex, e_ext;                  // f_ext, e_ext: from other membranes
   Kokkos::View<int* [kMaxList], Kokkos::LayoutRight, mem> list;
   View1<int, Space> list_n, order;                        // order: vertices sorted along the sweep axis
   View1<Real, Space> key;                                 // their coordinate on that axis
@@ -65,11 +76,22 @@ template <class Real, class Space> struct CellForceScratch {
   CellForceScratch() = default;
   CellForceScratch(int n_vertices, int n_triangles, int n_membranes)
       : tri("membrane::tri_data", n_triangles), A("membrane::bending_A", n_vertices),
-        x_list("membrane::x_list", n_vertices), B("membrane::bending_B", n_vertices),
-        e_bend("membrane::bending_e", n_vertices), list("membrane::list", n_vertices),
-        list_n("membrane::list_n", n_vertices), order("membrane::list_order", n_vertices),
-        key("membrane::list_key", n_vertices), list_valid("membrane::list_valid", n_membranes),
-        list_overflow("membrane::list_overflow", n_membranes), unstable("membrane::unstable", n_membranes) {}
+        x_list("membrane::x_list", n_vertices), f_vertex("membrane::f_vertex", n_vertices),
+        f_ext("membrane::f_ext", n_vertices), B("membrane::bending_B", n_vertices),
+        e_vertex("membrane::e_vertex", n_vertices), e_ext("membrane::e_ext", n_vertices),
+        list("membrane::list", n_vertices), list_n("membrane::list_n", n_vertices),
+        order("membrane::list_order", n_vertices), key("membrane::list_key", n_vertices),
+        list_valid("membrane::list_valid", n_membranes), list_overflow("membrane::list_overflow", n_membranes),
+        unstable("membrane::unstable", n_membranes) {}
+};
+
+// What a force evaluation does after the forces: kick > 0 closes the substep (v += kick f,
+// stability check with dt, max_step); drift (with kick) also runs the next substep's kick and
+// drift with lp, ou (kThermostat: BAOAB's O step).
+template <class Real> struct SubstepClose {
+  Real kick = 0, dt = 0, max_step = 0;
+  const LangevinParams<Real>* drift = nullptr;
+  const OuCoefficients<Real>* ou = nullptr;
 };
 
 // The force terms of one membrane; a copyable functor (Views and parameters) whose passes a
@@ -85,22 +107,13 @@ template <class Real, class Space> struct CellForces {
   CellForceScratch<Real, Space> s;
   CellForceParams<Real> p;
 
-  template <class Member> KOKKOS_INLINE_FUNCTION void maintain_list(const Member& team, int m) const {
+  KOKKOS_INLINE_FUNCTION void report(int m, int i, int why) const {
+    if (why != int(Instability::none)) Kokkos::atomic_fetch_min(&s.unstable(m), 8 * (i - vertex_offset(m)) + why);
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void build_list(const Member& team, int m) const {
     const int v0 = vertex_offset(m), v1 = vertex_offset(m + 1);
     const Real rc = p.tether.l_c1 + p.skin;
-    if (s.list_valid(m)) {
-      const Vec3<Real> d0 = load3(x, v0) - load3(s.x_list, v0);
-      Real worst = 0;
-      Kokkos::parallel_reduce(
-          Kokkos::TeamThreadRange(team, v0, v1),
-          [&](int i, Real& w) {
-            const Real d2 = norm2(load3(x, i) - load3(s.x_list, i) - d0);
-            if (d2 > w) w = d2;
-          },
-          Kokkos::Max<Real>(worst));
-      team.team_barrier();
-      if (Real(4) * worst <= p.skin * p.skin) return;
-    }
     Kokkos::single(Kokkos::PerTeam(team), [&]() {
       Vec3<Real> lo = load3(x, v0), hi = lo;
       for (int i = v0; i < v1; ++i)
@@ -148,6 +161,92 @@ template <class Real, class Space> struct CellForces {
     Kokkos::single(Kokkos::PerTeam(team), [&]() { s.list_valid(m) = 1; });
   }
 
+  // The vertex pass of vertex i (see the top); report: flag bad bonds and the wall.
+  KOKKOS_INLINE_FUNCTION void vertex_terms(int m, int i, bool report_bad) const {
+    const auto tri = topo.triangles;
+    const bool bend = p.terms & kBendingBit, teth = p.terms & kTetherBit;
+    const int deg = topo.deg(i);
+    const Vec3<Real> xi = load3(x, i);
+    Vec3<Real> fi{0, 0, 0}, L{0, 0, 0};
+    Real ei = 0, sigma = 0;
+    int why = int(Instability::none);
+    if (bend || teth) {
+      int t_prev = topo.ring_tri(i, deg - 1);
+      for (int k = 0; k < deg; ++k) {
+        const Vec3<Real> d = xi - load3(x, topo.ring(i, k));
+        if (bend) {
+          // cot at the corner opposite bond (i, j) in triangle k (i, j, next) and k-1 (i, prev, j)
+          const int t = topo.ring_tri(i, k);
+          const Real c1 = s.tri(t, slot::cot + (corner_of(tri, t, i) + 2) % 3);
+          const Real c2 = s.tri(t_prev, slot::cot + (corner_of(tri, t_prev, i) + 1) % 3);
+          const Real w = Real(0.5) * (c1 + c2);
+          L += w * d;
+          sigma += Real(0.25) * w * norm2(d);
+          t_prev = t;
+        }
+        const Real rr = norm(d);
+        if (teth) {
+          Real u, du;
+          p.tether.attraction(rr, u, du);
+          fi -= (du / rr) * d;
+          ei += Real(0.5) * u;
+        }
+        if (why == int(Instability::none) && rr <= p.tether.l_min) why = int(Instability::bond_short);
+        if (why == int(Instability::none) && rr >= p.tether.l_max) why = int(Instability::bond_long);
+      }
+      if (bend) {
+        const Real l2s = norm2(L) / sigma;
+        store3(s.A, i, (p.kappa / sigma) * L);
+        s.B(i) = Real(0.5) * p.kappa * l2s / sigma;
+        ei += Real(0.5) * p.kappa * l2s;
+      }
+    }
+    if (teth)
+      for (int q = 0; q < s.list_n(i); ++q) {
+        const Vec3<Real> d = xi - load3(x, s.list(i, q));
+        if (norm2(d) >= p.tether.l_c1 * p.tether.l_c1) continue;  // beyond the repulsion
+        const Real rr = norm(d);
+        Real u, du;
+        p.tether.repulsion(rr, u, du);
+        fi -= (du / rr) * d;
+        ei += Real(0.5) * u;
+      }
+    if (teth && p.cross) {
+      fi += load3(s.f_ext, i);
+      ei += s.e_ext(i);
+    }
+    if (p.terms & kSpringsBit) spring_gather(springs, x, i, p.k_el, fi, ei);
+    if ((p.terms & kWallBit) && !p.wall.apply(xi, fi, ei)) why = int(Instability::beyond_wall);
+    store3(s.f_vertex, i, fi);
+    s.e_vertex(i) = ei;
+    if (report_bad) report(m, i, why);
+  }
+
+  template <class Member> KOKKOS_INLINE_FUNCTION void vertex_pass(const Member& team, int m, bool report_bad) const {
+    const int v0 = vertex_offset(m), v1 = vertex_offset(m + 1);
+    if (!(p.terms & kTetherBit)) {
+      Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, v1), [&](int i) { vertex_terms(m, i, report_bad); });
+      team.team_barrier();
+      return;
+    }
+    // the list check rides on the pass: its reduction is the pass's barrier
+    const bool valid = s.list_valid(m);
+    const Vec3<Real> d0 = load3(x, v0) - load3(s.x_list, v0);
+    Real worst = 0;
+    Kokkos::parallel_reduce(
+        Kokkos::TeamThreadRange(team, v0, v1),
+        [&](int i, Real& w) {
+          const Real d2 = norm2(load3(x, i) - load3(s.x_list, i) - d0);
+          if (d2 > w) w = d2;
+          vertex_terms(m, i, report_bad);
+        },
+        Kokkos::Max<Real>(worst));
+    if (valid && Real(4) * worst <= p.skin * p.skin) return;
+    build_list(team, m);
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, v1), [&](int i) { vertex_terms(m, i, report_bad); });
+    team.team_barrier();
+  }
+
   template <class Member> KOKKOS_INLINE_FUNCTION void triangle_pass(const Member& team, int m) const {
     const auto tri = topo.triangles;
     const Vec3<Real> o = load3(x, vertex_offset(m));
@@ -168,40 +267,6 @@ template <class Real, class Space> struct CellForces {
       s.tri(t, slot::area_coef) = p.k_S * ds * Real(0.5) * ic;
       s.tri(t, slot::area_e) = Real(0.5) * p.k_S * ds * ds;
       s.tri(t, slot::vol) = dot(r[0] - o, cross(r[1] - o, r[2] - o));
-    });
-  }
-
-  template <class Member> KOKKOS_INLINE_FUNCTION void volume_pass(const Member& team, int m) const {
-    Kokkos::single(Kokkos::PerTeam(team), [&]() {
-      Real sum = 0;
-      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri(t, slot::vol);
-      volume(m) = sum / Real(6);
-    });
-  }
-
-  template <class Member> KOKKOS_INLINE_FUNCTION void curvature_pass(const Member& team, int m) const {
-    const auto tri = topo.triangles;
-    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)), [&](int i) {
-      const int deg = topo.deg(i);
-      const Vec3<Real> xi = load3(x, i);
-      Vec3<Real> L{0, 0, 0};
-      Real sigma = 0;
-      int t_prev = topo.ring_tri(i, deg - 1);
-      for (int k = 0; k < deg; ++k) {
-        const int t = topo.ring_tri(i, k);
-        // cot at the corner opposite bond (i, j) in triangle k (i, j, next) and k-1 (i, prev, j)
-        const Real c1 = s.tri(t, slot::cot + (corner_of(tri, t, i) + 2) % 3);
-        const Real c2 = s.tri(t_prev, slot::cot + (corner_of(tri, t_prev, i) + 1) % 3);
-        const Vec3<Real> d = xi - load3(x, topo.ring(i, k));
-        const Real w = Real(0.5) * (c1 + c2);
-        L += w * d;
-        sigma += Real(0.25) * w * norm2(d);
-        t_prev = t;
-      }
-      const Real l2s = norm2(L) / sigma;
-      store3(s.A, i, (p.kappa / sigma) * L);
-      s.B(i) = Real(0.5) * p.kappa * l2s / sigma;
-      s.e_bend(i) = Real(0.5) * p.kappa * l2s;
     });
   }
 
@@ -250,88 +315,75 @@ template <class Real, class Space> struct CellForces {
     });
   }
 
-  // kick > 0: v += kick f afterwards and the stability check with (dt, max_step).
-  template <class Member>
-  KOKKOS_INLINE_FUNCTION void force_pass(const Member& team, int m, Real kick, Real dt, Real max_step) const {
+  template <bool kThermostat, class Member>
+  KOKKOS_INLINE_FUNCTION void gather_pass(const Member& team, int m, const SubstepClose<Real>& close) const {
     const auto tri = topo.triangles;
-    const bool bend = p.terms & kBendingBit, area = p.terms & kAreaVolumeBit, teth = p.terms & kTetherBit;
-    const bool spr = p.terms & kSpringsBit;
+    const bool bend = p.terms & kBendingBit, area = p.terms & kAreaVolumeBit;
     const int v0 = vertex_offset(m);
-    const Real dv = volume(m) - volume0(m);
+    Real dv = 0;
+    if (area) {
+      // every thread the same sum in triangle order
+      Real sum = 0;
+      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri(t, slot::vol);
+      const Real vm = sum / Real(6);
+      Kokkos::single(Kokkos::PerTeam(team), [&]() { volume(m) = vm; });
+      dv = vm - volume0(m);
+    }
     Kokkos::parallel_for(Kokkos::TeamThreadRange(team, v0, vertex_offset(m + 1)), [&](int i) {
       const int deg = topo.deg(i);
-      const Vec3<Real> xi = load3(x, i);
-      Vec3<Real> fi{0, 0, 0}, gv{0, 0, 0};
-      Real ei = bend ? s.e_bend(i) : Real(0);
+      Vec3<Real> fi = load3(s.f_vertex, i), gv{0, 0, 0};
+      Real ei = s.e_vertex(i);
       if (area && i == v0) ei += Real(0.5) * p.k_V * dv * dv;
-      int why = int(Instability::none);
-      for (int k = 0; k < deg; ++k) {
-        const int a = topo.ring(i, k), t = topo.ring_tri(i, k);
-        const int r = corner_of(tri, t, i);
-        if (bend || area)
+      if (bend || area)
+        for (int k = 0; k < deg; ++k) {
+          const int t = topo.ring_tri(i, k);
+          const int r = corner_of(tri, t, i);
           fi += Vec3<Real>{s.tri(t, slot::force + 3 * r), s.tri(t, slot::force + 3 * r + 1),
                            s.tri(t, slot::force + 3 * r + 2)};
-        if (area) {
-          ei += s.tri(t, slot::area_e) / Real(3);
-          gv += Vec3<Real>{s.tri(t, slot::normal), s.tri(t, slot::normal + 1), s.tri(t, slot::normal + 2)};
+          if (area) {
+            ei += s.tri(t, slot::area_e) / Real(3);
+            gv += Vec3<Real>{s.tri(t, slot::normal), s.tri(t, slot::normal + 1), s.tri(t, slot::normal + 2)};
+          }
         }
-        const Vec3<Real> d = xi - load3(x, a);
-        const Real rr = norm(d);
-        if (teth) {
-          Real u, du;
-          p.tether.attraction(rr, u, du);
-          fi -= (du / rr) * d;
-          ei += Real(0.5) * u;
-        }
-        if (why == int(Instability::none) && rr <= p.tether.l_min) why = int(Instability::bond_short);
-        if (why == int(Instability::none) && rr >= p.tether.l_max) why = int(Instability::bond_long);
-      }
       if (area) fi -= (p.k_V * dv / Real(6)) * gv;
-      if (teth)
-        for (int q = 0; q < s.list_n(i); ++q) {
-          const Vec3<Real> d = xi - load3(x, s.list(i, q));
-          if (norm2(d) >= p.tether.l_c1 * p.tether.l_c1) continue;  // beyond the repulsion
-          const Real rr = norm(d);
-          Real u, du;
-          p.tether.repulsion(rr, u, du);
-          fi -= (du / rr) * d;
-          ei += Real(0.5) * u;
-        }
-      if (spr) spring_gather(springs, x, i, p.k_el, fi, ei);
       store3(f, i, fi);
       e(i) = ei;
-      if (kick > Real(0)) {
-        const Vec3<Real> vi = load3(v, i) + kick * fi;
-        store3(v, i, vi);
+      if (close.kick > Real(0)) {
+        Vec3<Real> xi = load3(x, i), vi = load3(v, i) + close.kick * fi;
+        int why = int(Instability::none);
         if (!finite(norm2(xi)) || !finite(norm2(vi)) || !finite(norm2(fi))) why = int(Instability::not_finite);
-        else if (norm(vi) * dt > max_step) why = int(Instability::large_step);
-        if (why != int(Instability::none)) Kokkos::atomic_fetch_min(&s.unstable(m), 8 * (i - v0) + why);
+        else if (norm(vi) * close.dt > close.max_step) why = int(Instability::large_step);
+        report(m, i, why);
+        if (close.drift && why == int(Instability::none)) {
+          kick_drift_values<kThermostat>(xi, vi, fi, *close.drift, *close.ou, i);
+          store3(x, i, xi);
+        }
+        store3(v, i, vi);
       }
     });
+    team.team_barrier();
   }
 
-  // All passes; kick as in force_pass.
-  template <class Member>
-  KOKKOS_INLINE_FUNCTION void compute(const Member& team, int m, Real kick = Real(0), Real dt = Real(0),
-                                      Real max_step = Real(0)) const {
-    if (p.terms & kTetherBit) maintain_list(team, m);
-    triangle_pass(team, m);
-    team.team_barrier();
-    volume_pass(team, m);
-    if (p.terms & kBendingBit) curvature_pass(team, m);
-    team.team_barrier();
-    if (p.terms & (kBendingBit | kAreaVolumeBit)) {
+  // All passes; close as in gather_pass.
+  template <bool kThermostat = false, class Member>
+  KOKKOS_INLINE_FUNCTION void compute(const Member& team, int m, const SubstepClose<Real>& close = {}) const {
+    const bool tri_terms = p.terms & (kBendingBit | kAreaVolumeBit);
+    if (tri_terms) {
+      triangle_pass(team, m);
+      team.team_barrier();
+    }
+    vertex_pass(team, m, close.kick > Real(0));
+    if (tri_terms) {
       corner_pass(team, m);
       team.team_barrier();
     }
-    force_pass(team, m, kick, dt, max_step);
-    team.team_barrier();
+    gather_pass<kThermostat>(team, m, close);
   }
 };
 
 // Threads per membrane: on a CPU the threads shared out over the membranes (one cell on two
 // threads: a team of two; a hundred cells: one thread each); on a device a block per membrane.
-// Results do not depend on it (gathers in a fixed order, sums by one thread).
+// Results do not depend on it (gathers in a fixed order, the volume summed alike by every thread).
 template <class Space> int membrane_team_size(const Space& space, int n_membranes) {
   if (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible) return 128;
   const int t = space.concurrency() / (n_membranes > 0 ? n_membranes : 1);

@@ -1,19 +1,23 @@
 #pragma once
 // Velocity Verlet substeps of all membranes in one launch: a league over membranes, one team
-// per membrane (on a CPU one thread, or a few when there are fewer cells than threads) that runs every substep of a collision step on its
-// cell without leaving the kernel (cell_forces.hpp). Per substep, with BAOAB when gamma > 0
-// (langevin_verlet.hpp):
+// per membrane (on a CPU one thread, or a few when there are fewer cells than threads) that runs
+// every substep of a collision step on its cell without leaving the kernel (cell_forces.hpp).
+// Per substep, with BAOAB when gamma > 0 (langevin_verlet.hpp):
 //   KD   v += (dt/2m) f; x += dt v (or the A O A split);
 //   F    all forces at the new x;
 //   K    v += (dt/2m) f, with the stability check of every vertex folded into this pass.
+// The force evaluation's last pass (a gather that reads only the vertex's own position) runs K
+// and the next substep's KD for each vertex, so a substep costs the force evaluation's three
+// team barriers and nothing else; only the first KD of a launch is a pass of its own.
 // run(n, close): n KD's, each followed by F K, except that the last F K is left out when
 // close = false: the positions are then final and the forces pending, so that a pipeline can
 // stream the solvent, bounce it off the triangles x0 -> x, sweep bond flips, and only then
 // close the step with run(0, true) = F K, whose forces see the new bonds (no second force
 // pass for flips). A membrane whose forces are stale (stale(m) = 1, set by an accepted flip)
-// first recomputes them. A failing vertex stops its membrane's loop at that substep; the
-// lowest one is kept per membrane (cell_forces.hpp) and read by the host at the end of the
-// launch (the only sync point).
+// first recomputes them. A failing vertex stops its membrane's loop at that substep (its own
+// drift is left out; the others of that pass have drifted); the lowest one is kept per
+// membrane (cell_forces.hpp) and read by the host at the end of the launch (the only sync
+// point).
 // begin_collision_step: for a box periodic in z (Lz > 0) every membrane is moved by whole
 // periods so that its first vertex lies in [0, Lz) (image_z counts the periods): coordinates
 // stay bounded, so float keeps its precision however far a cell drifts, while a membrane is
@@ -37,15 +41,19 @@ void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>&
         if (c.s.unstable(m) != kStable) return;
         if (stale(m) && n > 0) c.compute(team, m);
         if (n > 0 || close) Kokkos::single(Kokkos::PerTeam(team), [&]() { stale(m) = 0; });
+        if (n > 0) {
+          Kokkos::parallel_for(Kokkos::TeamThreadRange(team, c.vertex_offset(m), c.vertex_offset(m + 1)),
+                               [&](int i) { kick_drift_vertex<kThermostat>(c.x, c.v, c.f, lp, ou, i); });
+          team.team_barrier();
+        }
+        // substep k's forces and closing kick, fused with substep k + 1's kick and drift
         for (int k = 0; k < n || (k == 0 && close); ++k) {
-          if (k < n) {
-            LangevinParams<Real> q = lp;
-            q.substep += uint32_t(k);
-            Kokkos::parallel_for(Kokkos::TeamThreadRange(team, c.vertex_offset(m), c.vertex_offset(m + 1)),
-                                 [&](int i) { kick_drift_vertex<kThermostat>(c.x, c.v, c.f, q, ou, i); });
-            team.team_barrier();
-          }
-          if (k + 1 < n || close) c.compute(team, m, kick, lp.dt, max_step);
+          const bool next = k + 1 < n;
+          if (!next && !close) break;
+          LangevinParams<Real> q = lp;
+          q.substep += uint32_t(k + 1);
+          const SubstepClose<Real> sc{kick, lp.dt, max_step, next ? &q : nullptr, &ou};
+          c.template compute<kThermostat>(team, m, sc);
           if (c.s.unstable(m) != kStable) return;
         }
       });

@@ -9,7 +9,8 @@
 #include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {
-enum class Instability : int { none = 0, not_finite = 1, large_step = 2, bond_short = 3, bond_long = 4 };
+// (beyond_wall: set by the membrane force pass for a vertex at or beyond the vertex wall)
+enum class Instability : int { none = 0, not_finite = 1, large_step = 2, bond_short = 3, bond_long = 4, beyond_wall = 5 };
 
 template <class Real> KOKKOS_INLINE_FUNCTION bool finite(Real a) { return a == a && a - a == Real(0); }
 

@@ -12,7 +12,7 @@
 //   finish     forces with the new bonds, closing half kick, stability check
 //   collision  SRD collision with the vertices as members of mass M_v (vertex_collision.hpp)
 //   leak check every run.sync_every steps (default 10): point-in-mesh against the labels, put back (leak_check.hpp);
-//              vertices beyond the wall stop the run (no vertex-wall force: see docs/physics.md §7)
+//              vertices beyond the wall stop the run (despite the vertex-wall force: docs/physics.md §7)
 //   reorder    every run.reorder_every steps, the labels permuted with the particles.
 #include <iomanip>
 #include <memory>
@@ -71,6 +71,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     model_.gamma = 0;
     model_.kBT = s.solvent.kT;
     model_.box_z = s.box.lz;
+    model_.wall = membrane_wall(wall);  // the vertex-wall repulsion (docs/physics.md §7)
     ms_ = MembraneState<Real, Exec>::from_mesh(mesh, std::vector<double>(mesh.n_membranes(), section_.volume), s.box.lz);
     network_pending_ = model_.spring_network && section_.network_step > 0;
     if (network_pending_) model_.spring_network = false;
@@ -150,8 +151,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     const int beyond = vertices_beyond_wall();
     if (beyond > 0)
       throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(beyond) +
-                             " membrane vertices at or beyond the wall (the coupled scene has no vertex-wall force: "
-                             "the membrane is too close to the wall; use a wider wall.radius or a slower flow)");
+                             " membrane vertices at or beyond the wall despite the vertex-wall repulsion (range " +
+                             std::to_string(model_.wall.range) + ", strength " + std::to_string(model_.wall.strength) +
+                             "): the flow pushes the membrane into the wall; use a wider wall.radius or a slower flow)");
   }
 
   Sample sample() override {

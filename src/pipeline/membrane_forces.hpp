@@ -7,6 +7,7 @@
 //   functor(s, ...)            the device functor the integrator runs inside its substeps
 #include <sstream>
 #include <string>
+#include "kernels/membrane/cross_membrane_force.hpp"
 #include "src/pipeline/membrane_model.hpp"
 #include "src/state/membrane_state.hpp"
 
@@ -14,7 +15,8 @@ namespace mpcflow {
 template <class Real, class Space = ExecSpace> class MembraneForces {
  public:
   MembraneForces(const MembraneModel& model, const MembraneState<Real, Space>& s)
-      : m_(model), scratch_(s.n_vertices(), int(s.topo.triangles.extent(0)), s.n_membranes()) {
+      : m_(model), scratch_(s.n_vertices(), int(s.topo.triangles.extent(0)), s.n_membranes()),
+        boxes_("membrane::boxes", s.n_membranes()) {
     Kokkos::deep_copy(scratch_.unstable, membrane::kStable);
   }
   const MembraneModel& model() const { return m_; }
@@ -31,7 +33,7 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
   void set_model(const MembraneModel& model) { m_ = model; }
   unsigned all_terms() const {
     return membrane::kTetherBit | membrane::kBendingBit | membrane::kAreaVolumeBit |
-           (m_.spring_network ? membrane::kSpringsBit : 0u);
+           (m_.spring_network ? membrane::kSpringsBit : 0u) | (m_.wall.kind != 0 ? membrane::kWallBit : 0u);
   }
 
   membrane::CellForces<Real, Space> functor(const MembraneState<Real, Space>& s, unsigned terms,
@@ -42,20 +44,30 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
     c.volume = s.volume; c.volume0 = s.volume0;
     c.topo = s.topo; c.springs = s.springs; c.s = scratch_;
     c.p = {m_.tether<Real>(), Real(m_.kappa), Real(m_.k_S), Real(m_.S0), Real(m_.k_V), Real(m_.k_el),
-           Real(m_.list_skin * m_.bond_length), terms};
+           Real(m_.list_skin * m_.bond_length), terms, m_.vertex_wall<Real>(), cross(s)};
     return c;
+  }
+  // Several membranes: their mutual repulsion at the current positions into f_ext, e_ext, which
+  // the force passes add until the next call (before every force or substeps launch).
+  bool cross(const MembraneState<Real, Space>& s) const { return m_.cross_repulsion && s.n_membranes() > 1; }
+  void cross_forces(const MembraneState<Real, Space>& s) {
+    if (!cross(s)) return;
+    membrane::cross_membrane_force(Space(), membrane::CrossMembrane<Real, Space>{
+        s.x, scratch_.f_ext, scratch_.e_ext, s.vertex_offset, boxes_, m_.tether<Real>(), Real(m_.box_z)});
   }
   membrane::CellForces<Real, Space> functor(const MembraneState<Real, Space>& s) const {
     return functor(s, all_terms(), s.f, s.energy);
   }
 
   void compute(MembraneState<Real, Space>& s) {
+    cross_forces(s);
     membrane::cell_forces(Space(), functor(s));
     Kokkos::deep_copy(Space(), s.forces_stale, 0);
     check_list();
   }
   void term_forces(MembraneTerm t, const MembraneState<Real, Space>& s, const Vec3View<Real, Space>& f,
                    const View1<Real, Space>& e) {
+    if (t == MembraneTerm::tether) cross_forces(s);
     membrane::cell_forces(Space(), functor(s, unsigned(t), f, e));
     check_list();
   }
@@ -85,5 +97,6 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
  private:
   MembraneModel m_;
   membrane::CellForceScratch<Real, Space> scratch_;
+  Kokkos::View<Real* [6], Kokkos::LayoutRight, typename Space::memory_space> boxes_;
 };
 }  // namespace mpcflow

@@ -32,6 +32,7 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
     if (pending_ && n > 0) throw std::logic_error("membrane integrator: finish() the open substep first");
     const membrane::LangevinParams<Real> lp{dt(), Real(m_.mass), Real(m_.gamma), Real(m_.kBT), m_.seed, substep_};
     const Real max_step = Real(m_.max_step * m_.bond_length);
+    forces.cross_forces(s);
     const auto c = forces.functor(s);
     if (m_.gamma > 0) membrane::velocity_verlet_substeps<true>(Space(), c, s.forces_stale, lp, max_step, n, close);
     else membrane::velocity_verlet_substeps<false>(Space(), c, s.forces_stale, lp, max_step, n, close);
@@ -56,7 +57,8 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
   std::string diagnose(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces, int i,
                        membrane::Instability why) {
     static const char* what[] = {"", "a non-finite position, velocity or force", "a displacement above the limit",
-                                 "a bond shorter than l_min", "a bond longer than l_max"};
+                                 "a bond shorter than l_min", "a bond longer than l_max",
+                                 "a position at or beyond the wall"};
     std::ostringstream os;
     os << "membrane unstable by substep " << substep_ << ": vertex " << i << " has " << what[int(why)]
        << " (dt = " << dt() << ", step limit " << m_.max_step * m_.bond_length << ")";

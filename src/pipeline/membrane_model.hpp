@@ -26,9 +26,19 @@ struct MembraneModel {
   // Skin of the excluded-volume neighbour list, in units of b: pairs closer than l_c1 + skin
   // are listed, and the list is rebuilt when two vertices may have closed the skin.
   double list_skin = 0.3;
+  // Excluded volume between membranes (several cells): the same repulsion between vertices of
+  // different membranes (kernels/membrane/cross_membrane_force.hpp).
+  bool cross_repulsion = true;
   // Period of the box along z (0: not periodic); membranes are kept within one period of
   // [0, box_z) by whole-period moves counted in MembraneState::image_z.
   double box_z = 0;
+  // The wall the vertices are kept off (coupled scenes: the capillary's cylinder; docs/physics.md
+  // §7): U = strength (range / delta - 1)^2 within range of it (kernels/coupling/vertex_wall.hpp).
+  struct Wall {
+    int kind = 0;  // coupling::VertexWall kind: 0 none, 1 cylinder (R, cx, cy), 2 slit (y_lo, y_hi)
+    double R = 0, cx = 0, cy = 0, y_lo = 0, y_hi = 0;
+    double range = 0.5, strength = 1;  // r_w = a/2, eps = kBT
+  } wall;
   uint64_t seed = 1;
   // The paper's mean bond length for S0: an equilateral triangle of area S0.
   static double bond_length_for_area(double s0) { return std::sqrt(4.0 * s0 / std::sqrt(3.0)); }
@@ -37,7 +47,30 @@ struct MembraneModel {
     const Real b = Real(bond_length);
     return {Real(k_b), b * Real(l_min), b * Real(l_c1), b * Real(l_c0), b * Real(l_max), b};
   }
+  template <class Real> coupling::VertexWall<Real> vertex_wall() const {
+    coupling::VertexWall<Real> w;
+    w.kind = wall.kind;
+    w.cyl = {Real(wall.R), Real(wall.cx), Real(wall.cy)};
+    w.plates = {Real(wall.y_lo), Real(wall.y_hi)};
+    w.p = {Real(wall.range), Real(wall.strength)};
+    return w;
+  }
 };
+
+// The model's wall from a scene's wall (the coupled pipeline passes its own).
+template <class Real> MembraneModel::Wall membrane_wall(const walls::NoWall<Real>&) { return {}; }
+template <class Real> MembraneModel::Wall membrane_wall(const walls::CylinderWall<Real>& c) {
+  MembraneModel::Wall w;
+  w.kind = coupling::VertexWall<Real>::cylinder;
+  w.R = c.R; w.cx = c.cx; w.cy = c.cy;
+  return w;
+}
+template <class Real> MembraneModel::Wall membrane_wall(const walls::SlitWall<Real>& s) {
+  MembraneModel::Wall w;
+  w.kind = coupling::VertexWall<Real>::slit;
+  w.y_lo = s.y_lo; w.y_hi = s.y_hi;
+  return w;
+}
 
 struct MembraneInstabilityError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -46,15 +79,16 @@ struct MembraneInstabilityError : std::runtime_error {
 // The force terms, as bits of a mask (membrane::TermBit).
 enum class MembraneTerm : unsigned {
   tether = membrane::kTetherBit, bending = membrane::kBendingBit, area_volume = membrane::kAreaVolumeBit,
-  springs = membrane::kSpringsBit
+  springs = membrane::kSpringsBit, wall = membrane::kWallBit
 };
 constexpr MembraneTerm kMembraneTerms[] = {MembraneTerm::tether, MembraneTerm::bending, MembraneTerm::area_volume,
-                                           MembraneTerm::springs};
+                                           MembraneTerm::springs, MembraneTerm::wall};
 inline const char* term_name(MembraneTerm t) {
   switch (t) {
     case MembraneTerm::tether: return "tether/excluded volume";
     case MembraneTerm::bending: return "bending";
     case MembraneTerm::area_volume: return "area/volume constraint";
+    case MembraneTerm::wall: return "vertex wall";
     default: return "spring network";
   }
 }

@@ -20,25 +20,4 @@ void kick_drift_reference(std::vector<Vec>& x, std::vector<Vec>& v, const std::v
     }
   }
 }
-RefForces membrane_force_reference(const RefMesh& m, const RefModel& p) {
-  RefForces out;
-  out.force.assign(m.x.size(), {0, 0, 0});
-  const RefForces terms[] = {tether_force_reference(m, p.tether), bending_force_reference(m, p.kappa),
-                             area_volume_force_reference(m, p.k_S, p.S0, p.k_V, p.V0),
-                             spring_network_force_reference(m.x, p.springs, p.k_el)};
-  for (const auto& t : terms) {
-    out.energy += t.energy;
-    for (size_t i = 0; i < m.x.size(); ++i)
-      for (int c = 0; c < 3; ++c) out.force[i][c] += t.force[i][c];
-  }
-  return out;
-}
-
-void velocity_verlet_substep_reference(RefMesh& m, std::vector<Vec>& v, const RefModel& p, double dt, double mass) {
-  const RefForces f0 = membrane_force_reference(m, p);
-  kick_drift_reference(m.x, v, f0.force, dt, mass, 0.0, 1.0, 0, 0);
-  const RefForces f1 = membrane_force_reference(m, p);
-  for (size_t i = 0; i < m.x.size(); ++i)
-    for (int c = 0; c < 3; ++c) v[i][c] += 0.5 * dt * f1.force[i][c] / mass;
-}
 }  // namespace mpcflow::reference

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <vector>
+#include "src/reference/solvent_reference.hpp"
 
 namespace mpcflow::reference {
 using Vec = std::array<double, 3>;
@@ -31,6 +32,10 @@ struct RefEdge {
 
 std::vector<RefEdge> topology_rebuild_reference(const RefMesh& m);
 RefForces tether_force_reference(const RefMesh& m, const RefTether& p);
+// U_rep(r) and dU_rep/dr (zero beyond l_c1).
+double tether_repulsion_reference(double r, const RefTether& p, double& du);
+// U_rep between vertices of different membranes (minimum image along z when Lz > 0).
+RefForces cross_membrane_force_reference(const RefMesh& m, const RefTether& p, double Lz);
 RefForces bending_force_reference(const RefMesh& m, double kappa);
 std::vector<double> membrane_volume_reference(const RefMesh& m);
 RefForces area_volume_force_reference(const RefMesh& m, double k_S, double S0, double k_V,
@@ -64,14 +69,20 @@ int stability_check_reference(const RefMesh& m, const std::vector<Vec>& v, const
 std::vector<std::vector<int>> neighbour_list_reference(const RefMesh& m, double cutoff);
 // sigma_i = (1/4) sum_j w_ij r_ij^2 of every vertex (the Gompper–Kroll vertex area).
 std::vector<double> vertex_sigma_reference(const RefMesh& m);
-// One closed velocity Verlet substep (gamma = 0): v += (dt/2m) f(x); x += dt v; v += (dt/2m) f(x),
-// f the sum of the tether, bending and area/volume references (and the springs if given).
+// The membrane force pass: the tether, bending and area/volume references, the springs if
+// given, the repulsion between membranes if cross, the vertex wall if wall.kind is not none.
 struct RefModel {
   RefTether tether;
   double kappa, k_S, S0, k_V, k_el;
   std::vector<double> V0;
   std::vector<std::array<int, 2>> springs;
+  bool cross = false;
+  double box_z = 0;
+  WallSpec<double> wall{};
+  double wall_range = 0.5, wall_strength = 1;
 };
-RefForces membrane_force_reference(const RefMesh& m, const RefModel& p);
-void velocity_verlet_substep_reference(RefMesh& m, std::vector<Vec>& v, const RefModel& p, double dt, double mass);
+RefForces cell_forces_reference(const RefMesh& m, const RefModel& p);
+// n closed velocity Verlet substeps (gamma = 0): v += (dt/2m) f(x); x += dt v; v += (dt/2m) f(x),
+// f = cell_forces_reference.
+void membrane_substeps_reference(RefMesh& m, std::vector<Vec>& v, const RefModel& p, double dt, double mass, int n);
 }  // namespace mpcflow::reference

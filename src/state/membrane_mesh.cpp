@@ -67,6 +67,43 @@ std::vector<std::array<int, 3>> sphere_hull(const std::vector<P>& p) {
     if (alive[f]) out.push_back(faces[f]);
   return out;
 }
+
+double dist(P a, P b) { return std::sqrt(dt(sub(a, b), sub(a, b))); }
+
+// One pass of flips of every bond ab (triangles (a, b, c), (b, a, d)) to the other diagonal cd
+// where cd is shorter, cd is not a bond yet, degrees stay in [5, 7] and no triangle takes part
+// in two flips (a Delaunay-like clean-up of a mapped mesh). Returns the number of flips.
+int flip_to_shorter_diagonals(MembraneMesh& m) {
+  std::map<std::pair<int, int>, int> side;  // directed edge -> its triangle
+  for (int t = 0; t < int(m.triangles.size()); ++t)
+    for (int k = 0; k < 3; ++k) side[{m.triangles[t][k], m.triangles[t][(k + 1) % 3]}] = t;
+  std::vector<int> deg(m.x.size(), 0);
+  for (const auto& t : m.triangles)
+    for (int v : t) ++deg[v];
+  std::vector<char> used(m.triangles.size(), 0);
+  auto opposite = [&](int t, int u, int w) {
+    for (int v : m.triangles[t])
+      if (v != u && v != w) return v;
+    return -1;
+  };
+  int flips = 0;
+  for (const auto& [e, t0] : side) {
+    const int a = e.first, b = e.second;
+    if (a > b) continue;
+    const int t1 = side.at({b, a});
+    if (used[t0] || used[t1]) continue;
+    const int c = opposite(t0, a, b), d = opposite(t1, a, b);
+    if (side.count({c, d}) || side.count({d, c})) continue;
+    if (dist(m.x[c], m.x[d]) >= dist(m.x[a], m.x[b])) continue;
+    if (deg[a] <= 5 || deg[b] <= 5 || deg[c] >= 7 || deg[d] >= 7) continue;
+    m.triangles[t0] = {a, d, c};  // (a, b, c), (b, a, d) -> (a, d, c), (d, b, c)
+    m.triangles[t1] = {d, b, c};
+    --deg[a]; --deg[b]; ++deg[c]; ++deg[d];
+    used[t0] = used[t1] = 1;
+    ++flips;
+  }
+  return flips;
+}
 }  // namespace
 
 MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations) {
@@ -148,8 +185,32 @@ double mean_bond_length(const MembraneMesh& mesh) {
 }
 
 void deform_to_oblate(MembraneMesh& mesh, double axis_ratio) {
-  const double a0 = mesh_area(mesh);
-  for (auto& p : mesh.x) p[2] *= axis_ratio;
+  // Equal-area map onto the spheroid (sin psi cos phi, sin psi sin phi, axis_ratio cos psi):
+  // a vertex keeps its azimuth phi, and its parametric angle psi is where the spheroid's cap
+  // area above it is the same fraction of the whole as the sphere's cap above the vertex,
+  // (1 - cos theta) / 2. Areas keep the sphere mesh's uniformity (a z-scaling would stretch
+  // the poles' areas by ~1.27 and their bonds to ~1.43 b at N = 2000, beyond l_max).
+  // Cap area F(psi) = int 2 pi sin p sqrt(cos^2 p + r^2 sin^2 p) dp, midpoint rule on a table.
+  const double a0 = mesh_area(mesh), r2 = axis_ratio * axis_ratio;
+  const int K = 4096;
+  std::vector<double> F(K + 1, 0.0);
+  for (int k = 1; k <= K; ++k) {
+    const double p = M_PI * (k - 0.5) / K, c = std::cos(p), sn = std::sin(p);
+    F[k] = F[k - 1] + 2 * M_PI * sn * std::sqrt(c * c + r2 * sn * sn) * (M_PI / K);
+  }
+  for (auto& p : mesh.x) {
+    const double r = std::sqrt(dt(p, p)), rho = std::hypot(p[0], p[1]);
+    const double f = 0.5 * (1 - p[2] / r) * F[K];
+    const int k = std::clamp(int(std::lower_bound(F.begin(), F.end(), f) - F.begin()), 1, K);
+    const double psi = M_PI * (k - 1 + (f - F[k - 1]) / (F[k] - F[k - 1])) / K;
+    const double cx = rho > 0 ? p[0] / rho : 1.0, cy = rho > 0 ? p[1] / rho : 0.0;
+    p = {std::sin(psi) * cx, std::sin(psi) * cy, axis_ratio * std::cos(psi)};
+  }
+  // The map stretches bonds along one direction and shortens them across it (up to 1.38 b):
+  // flipping to the shorter diagonal restores the sphere mesh's 0.77-1.30 b.
+  for (int pass = 0; pass < 5; ++pass)
+    if (flip_to_shorter_diagonals(mesh) == 0) break;
+  check_closed_surface(mesh);
   const double s = std::sqrt(a0 / mesh_area(mesh));
   for (auto& p : mesh.x)
     for (double& c : p) c *= s;

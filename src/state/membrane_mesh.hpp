@@ -1,7 +1,7 @@
 #pragma once
 // Host-side membrane meshes (double precision): closed triangulated spheres built from
-// Fibonacci points and their convex hull, deformation to an oblate ellipsoid, and copies of one
-// mesh for several membranes in one state. Triangles are counter-clockwise seen from outside.
+// Fibonacci points and their convex hull, an equal-area map onto an oblate spheroid, and
+// copies of one mesh for several membranes in one state. Triangles are counter-clockwise seen from outside.
 #include <array>
 #include <vector>
 
@@ -21,7 +21,9 @@ struct MembraneMesh {
 MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations = 100);
 // Radius of an n-vertex sphere mesh whose 2n - 4 triangles have mean area s0.
 double sphere_radius_for_triangle_area(int n, double s0);
-// Scales z by axis_ratio (< 1: oblate), then all coordinates so the mesh area is unchanged.
+// Maps a sphere mesh centred at the origin onto the spheroid of axis ratio c/a = axis_ratio (< 1:
+// oblate) by an equal-area map (triangle areas stay as uniform as on the sphere, bonds within
+// 0.75..1.4 of the mean up to N = 3000 at ratios >= 0.5), scaled so the mesh area is unchanged.
 void deform_to_oblate(MembraneMesh& mesh, double axis_ratio);
 // Appends a copy of `one` shifted by `shift` as a new membrane.
 void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<double, 3> shift);
