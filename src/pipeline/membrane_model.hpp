@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include "kernels/membrane/cell_forces.hpp"
+#include "kernels/walls/no_wall.hpp"
 
 namespace mpcflow {
 struct MembraneModel {
