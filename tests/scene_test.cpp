@@ -6,7 +6,7 @@
 #include <sstream>
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/flow_drive.hpp"
-#include "src/scene/membrane_relax.hpp"
+#include "src/pipeline/membrane_relax.hpp"
 #include "src/scene/membrane_start.hpp"
 #include "src/scene/scene.hpp"
 

@@ -315,15 +315,18 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   const auto cursor = bins.cursor;
   const auto offset = bins.offset;
   const TriangleBins<Real, Space> B = bins;
-  constexpr bool serial = std::is_same<Run, Kokkos::Serial>::value;  // one thread: no atomics needed
+  // On Serial (one thread) no atomics are needed. nvcc's extended lambdas cannot first-capture a
+  // variable inside an if constexpr: the condition names a type, the views are bound before it.
+  using OneThread = std::is_same<Run, Kokkos::Serial>;
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_zero"), Kokkos::RangePolicy<Run>(run, 0, n_bins), KOKKOS_LAMBDA(const int k) { cursor(k) = 0; });
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_count"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
         B.for_each_bin(tmem(t), c, e, [&](int k) {
-          if constexpr (serial) ++cursor(k);
-          else Kokkos::atomic_increment(&cursor(k));
+          int& n = cursor(k);
+          if constexpr (OneThread::value) ++n;
+          else Kokkos::atomic_increment(&n);
         });
       });
   int entries = 0;
@@ -344,8 +347,11 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
       MPCFLOW_LABEL("coupling::bin_fill"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
         B.for_each_bin(tmem(t), c, e, [&](int k) {
-          if constexpr (serial) member(cursor(k)++) = t;
-          else member(Kokkos::atomic_fetch_add(&cursor(k), 1)) = t;
+          int& next = cursor(k);
+          int at;
+          if constexpr (OneThread::value) at = next++;
+          else at = Kokkos::atomic_fetch_add(&next, 1);
+          member(at) = t;
         });
       });
 }

@@ -3,7 +3,7 @@
 #include <cmath>
 #include "src/analysis/membrane_placement.hpp"
 #include "src/io/membrane_vtp.hpp"
-#include "src/scene/membrane_relax.hpp"
+#include "src/pipeline/membrane_relax.hpp"
 
 namespace mpcflow {
 MembraneMesh membrane_initial_mesh(const MembraneSection& m) {

@@ -1,4 +1,4 @@
-#include "src/scene/membrane_relax.hpp"
+#include "src/pipeline/membrane_relax.hpp"
 #include <algorithm>
 #include "src/pipeline/membrane_dynamics.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"

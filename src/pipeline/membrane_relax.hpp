@@ -1,4 +1,5 @@
 #pragma once
+// (In src/pipeline: it runs Kokkos kernels, and src/scene is host-only in the CUDA build.)
 // The standalone pre-relaxation of a coupled scene's membrane (membrane.relax_steps): the start
 // mesh runs the standalone membrane dynamics of configs/vesicle_relax.toml (Langevin thermostat,
 // friction 1, step 0.01 b, bond flips, the volume ramp to membrane.volume) as a fluid vesicle,
