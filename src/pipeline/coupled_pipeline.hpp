@@ -286,7 +286,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   // Particles whose label disagrees with a fresh point-in-mesh test of the current state.
   int label_mismatches() {
     const Exec exec;
-    View1<int, Exec> fresh("coupling::fresh_label", state_.size());
+    const auto fresh = label_spare_;  // the reorder's scratch, free between steps: no allocation per sample
     coupling::build_mesh_inside(Small(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     coupling::label_particles(exec, state_.x, fresh, inside_);
     int bad = 0;
