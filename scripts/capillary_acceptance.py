@@ -81,7 +81,9 @@ def plan(args):
             continue
         path = os.path.join(ROOT, "configs", scene_file)
         sc = scene_of(scene_file)
-        sets = [f"run.name=\"{name}\""]
+        if args.tilt:
+            name = f"{name}-tilt{args.tilt:g}"
+        sets = [f"run.name=\"{name}\"", f"membrane.tilt={args.tilt}"]
         if vm is not None:
             sets.append(f"solvent.vm_tau_over_rcap={vm}")
         transit, vmt, mach = flow_numbers(args.exe, path, sets)
@@ -279,6 +281,8 @@ def main():
     ap.add_argument("--transits", nargs=2, type=float, metavar=("WARMUP", "SAMPLED"),
                     help="run lengths in transit times Rcap / vm for every run (default: the scene files', 3 and 6)")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--tilt", type=float, default=0.0, metavar="DEGREES",
+                    help="start every cell tilted by this angle (membrane.tilt; runs named NAME-tiltDEG)")
     ap.add_argument("--steps-per-s", type=float, help="coupled steps/s for the estimates (default: measured now)")
     ap.add_argument("--progress-every", type=float, default=30.0, metavar="SECONDS")
     ap.add_argument("--estimate-only", action="store_true")

@@ -52,6 +52,37 @@ TEST(MembranePlacement, CoaxialWithShortAxisAlongZ) {
   check_closed_surface(out);
 }
 
+// membrane.tilt = 90 degrees: the disc stands edge-on, its short axis along -y and its plane
+// holding z (the paper's orientation of discoids in slow flow); a partial tilt turns the short
+// axis to (0, -sin, cos).
+TEST(MembranePlacement, TiltTurnsTheShortAxisAboutX) {
+  const MembraneMesh in = tilted_oblate();
+  for (const double tilt : {M_PI / 2, 0.4}) {
+    const MembraneMesh out = place_coaxial(in, 0, {9, 9, 20}, tilt);
+    const auto c = centroid(out, 0);
+    EXPECT_NEAR(c[1], 9, 1e-12);
+    EXPECT_NEAR(c[2], 20, 1e-12);
+    // extent along the expected short axis over the largest extent: the oblate's 0.5 (to ~2%, as above)
+    const double ny = -std::sin(tilt), nz = std::cos(tilt);
+    double along = 0, across = 0;
+    for (const auto& p : out.x) {
+      const double h = ny * (p[1] - 9) + nz * (p[2] - 20);
+      along = std::max(along, std::fabs(h));
+      across = std::max(across, std::sqrt(std::pow(p[0] - 9, 2) + std::pow(p[1] - 9, 2) + std::pow(p[2] - 20, 2) - h * h));
+    }
+    EXPECT_NEAR(along / across, 0.5, 0.02) << "tilt " << tilt;
+    EXPECT_GT(analyse_membrane(out, 0).volume, 0);
+  }
+  // the train places every copy with the same tilt
+  const MembraneMesh t = capillary_train(in, 2, 9, 9, 80, M_PI / 2);
+  double xspan = 0, zspan = 0;
+  for (int i = 0; i < t.vertex_offset[1]; ++i) {
+    xspan = std::max(xspan, std::fabs(t.x[i][0] - 9));
+    zspan = std::max(zspan, std::fabs(t.x[i][2] - 20));
+  }
+  EXPECT_NEAR(xspan / zspan, 1.0, 0.03);  // the disc's plane is x-z: equal extents there
+}
+
 TEST(MembranePlacement, TrainAlongAxis) {
   const MembraneMesh t = capillary_train(tilted_oblate(), 4, 9, 9, 80);
   ASSERT_EQ(t.n_membranes(), 4);

@@ -3,6 +3,7 @@
 // velocities are View<Real*[3], LayoutLeft>: one allocation holding three contiguous component
 // arrays (x[0..N), y[0..N), z[0..N)), so a kernel streams each component with unit stride.
 #include <Kokkos_Core.hpp>
+#include <type_traits>
 #include "kernels/common/vec3.hpp"
 
 namespace mpcflow {
@@ -12,6 +13,15 @@ template <class Real, class Space = ExecSpace>
 using Vec3View = Kokkos::View<Real* [3], Kokkos::LayoutLeft, typename Space::memory_space>;
 template <class T, class Space = ExecSpace>
 using View1 = Kokkos::View<T*, typename Space::memory_space>;
+
+// Where membrane-sized work runs (a few thousand items: the membrane engine, triangle bins,
+// impulse fold, vertex cell list): serially on a host backend, where the fork and join of a
+// thread team and the membrane's ~40 team barriers per step cost more than the work (and a
+// whole time slice on a loaded machine, bench/RESULTS.md "Coupled step"); on the device itself
+// on a GPU, so that it shares the solvent's views.
+template <class Exec>
+using SmallSpace = std::conditional_t<Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Exec::memory_space>::accessible,
+                                      Kokkos::Serial, Exec>;
 
 template <class V> KOKKOS_INLINE_FUNCTION auto load3(const V& v, int i) {
   using R = typename V::non_const_value_type;

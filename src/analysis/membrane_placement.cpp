@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 
 namespace mpcflow {
-MembraneMesh place_coaxial(const MembraneMesh& mesh, int m, std::array<double, 3> centre) {
+MembraneMesh place_coaxial(const MembraneMesh& mesh, int m, std::array<double, 3> centre, double tilt) {
   if (m < 0 || m >= mesh.n_membranes()) throw std::invalid_argument("place_coaxial: no membrane " + std::to_string(m));
   const int v0 = mesh.vertex_offset[m], v1 = mesh.vertex_offset[m + 1];
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -22,6 +22,7 @@ MembraneMesh place_coaxial(const MembraneMesh& mesh, int m, std::array<double, 3
   rot.row(1) = es.eigenvectors().col(2);
   rot.row(2) = es.eigenvectors().col(0);
   if (rot.determinant() < 0) rot.row(0) *= -1;  // a proper rotation keeps the triangles outward
+  rot = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix() * rot;
   MembraneMesh out;
   for (int i = v0; i < v1; ++i) {
     const Eigen::Vector3d p = rot * (Eigen::Vector3d(mesh.x[i][0], mesh.x[i][1], mesh.x[i][2]) - c);
@@ -34,10 +35,10 @@ MembraneMesh place_coaxial(const MembraneMesh& mesh, int m, std::array<double, 3
   return out;
 }
 
-MembraneMesh capillary_train(const MembraneMesh& one, int count, double cx, double cy, double lz) {
+MembraneMesh capillary_train(const MembraneMesh& one, int count, double cx, double cy, double lz, double tilt) {
   if (one.n_membranes() != 1) throw std::invalid_argument("capillary_train: expects a one-membrane mesh");
   if (count < 1) throw std::invalid_argument("capillary_train: count must be at least 1");
-  const MembraneMesh first = place_coaxial(one, 0, {cx, cy, 0.5 * lz / count});
+  const MembraneMesh first = place_coaxial(one, 0, {cx, cy, 0.5 * lz / count}, tilt);
   MembraneMesh out;
   for (int k = 0; k < count; ++k) append_membrane(out, first, {0, 0, k * lz / count});
   return out;

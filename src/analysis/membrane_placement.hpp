@@ -8,8 +8,10 @@
 
 namespace mpcflow {
 // Membrane `membrane` of `mesh`, rotated coaxial with z and centred at `centre`, as a one-
-// membrane mesh (vertex and triangle order kept).
-MembraneMesh place_coaxial(const MembraneMesh& mesh, int membrane, std::array<double, 3> centre);
-// `count` copies of a one-membrane mesh centred on the axis (cx, cy) at z = (k + 1/2) lz / count.
-MembraneMesh capillary_train(const MembraneMesh& one, int count, double cx, double cy, double lz);
+// membrane mesh (vertex and triangle order kept); then tilted by `tilt` radians about the x axis
+// (the short axis turns from z towards -y: pi/2 stands the disc edge-on, its plane holding z).
+MembraneMesh place_coaxial(const MembraneMesh& mesh, int membrane, std::array<double, 3> centre, double tilt = 0);
+// `count` copies of a one-membrane mesh, placed as by place_coaxial (with `tilt`) on the axis
+// (cx, cy) at z = (k + 1/2) lz / count.
+MembraneMesh capillary_train(const MembraneMesh& one, int count, double cx, double cy, double lz, double tilt = 0);
 }  // namespace mpcflow

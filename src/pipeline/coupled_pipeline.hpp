@@ -41,14 +41,10 @@ struct CouplingCounts {
 
 template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline final : public Pipeline {
   using mem = typename Exec::memory_space;
-  // Where the membrane-sized work runs (the membrane engine, triangle bins, impulse fold, vertex
-  // cell list, vertex-wall check: a few thousand items): serially on a host backend, where the
-  // fork and join of the thread team and the membrane's team barriers (~40 per step) cost more
-  // than the work, and on a loaded machine a whole time slice each time a thread of the team is
-  // descheduled (bench/RESULTS.md, "Coupled step"); the device itself on a GPU. The solvent
-  // kernels run on Exec. Cost: on a quiet host one cell's membrane step does not use the second
-  // thread (~0.1 ms per step), and several cells run one after another.
-  using Small = std::conditional_t<Kokkos::SpaceAccessibility<Kokkos::HostSpace, mem>::accessible, Kokkos::Serial, Exec>;
+  // Membrane-sized work on Kokkos::Serial on host backends (types.hpp, SmallSpace). Cost: on a
+  // quiet host one cell's membrane step does not use the second thread (~0.1 ms per step), and
+  // several cells run one after another.
+  using Small = SmallSpace<Exec>;
 
  public:
   CoupledPipeline(const Scene& s, const Wall& wall, observables::ProfileGeometry<Real> profile, int n_bins)

@@ -25,6 +25,7 @@ struct MembraneSection {
   int snapshot_every = 0;  // .vtp every so many steps (0: first and last only)
   int network_step = 0;    // rbc: step at which the current bonds become the spring network
   int relax_steps = 0;     // coupled: standalone relaxation of the start mesh before the run
+  double tilt = 0;         // coupled: degrees between the placed cell's short axis and z
 };
 
 // Reads membrane.* (only when the section is present) and checks the relations between keys.

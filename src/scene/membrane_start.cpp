@@ -16,7 +16,8 @@ MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
 namespace {
 MembraneMesh placed_train(const Scene& s, const MembraneMesh& one) {
   const double cx = s.box.lx / 2, cy = s.box.ly / 2;
-  const MembraneMesh placed = place_coaxial(one, 0, {cx, cy, s.box.lz / 2});
+  const double tilt = s.membrane.tilt * M_PI / 180;
+  const MembraneMesh placed = place_coaxial(one, 0, {cx, cy, s.box.lz / 2}, tilt);  // as the train places each
   double r_max = 0, z_lo = 1e300, z_hi = -1e300;
   for (const auto& p : placed.x) {
     r_max = std::max(r_max, std::hypot(p[0] - cx, p[1] - cy));
@@ -41,7 +42,7 @@ MembraneMesh placed_train(const Scene& s, const MembraneMesh& one) {
                      " membranes of length " + std::to_string(z_hi - z_lo) + " and width " + std::to_string(2 * r_max) +
                      " do not fit the box " + std::to_string(s.box.lx) + " x " + std::to_string(s.box.ly) + " x " +
                      std::to_string(s.box.lz) + "; allowed: length < 0.9 box.lz / count, width < 0.9 box.lx, box.ly");
-  return capillary_train(placed, n, cx, cy, s.box.lz);
+  return capillary_train(one, n, cx, cy, s.box.lz, tilt);
 }
 }  // namespace
 
