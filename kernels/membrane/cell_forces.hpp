@@ -21,7 +21,10 @@
 //   corner    per triangle once: the bending force on each corner from the three angles of this
 //             triangle (chain rule through the stored cotangent gradients, bending_force.hpp)
 //             plus the area force -k_S (S - S0) dS/dr; 9 reals.
-//   gather    V_m = (1/6) sum_t in triangle order (every thread the same sum: no barrier),
+//   gather    V_m = (1/6) sum_t in triangle order (every thread the same sum: no barrier; the
+//             volumes sit in their own dense array, 8 per cache line: inside the 35-real
+//             triangle records each thread's sum pulled one line per triangle, half of them just
+//             rewritten by the other thread's corner pass, from the other core),
 //             then per vertex: its partial force + its corners' forces + the volume force
 //             -k_V (V - V0) dV/dr; writes f and e. With a kick, the closing half kick
 //             v += (dt/2m) f and the stability check (stability_check.hpp), whose lowest
@@ -45,14 +48,14 @@
 
 namespace mpcflow::membrane {
 enum TermBit : unsigned { kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8, kWallBit = 16 };
-constexpr int kTriData = 36;   // per triangle: see the slots below
+constexpr int kTriData = 35;   // per triangle: see the slots below
 constexpr int kMaxList = 64;   // list entries per vertex: more cannot fit within l_c1 + skin
                                // at mutual distances > l_min (a packing bound)
 constexpr int kStable = 2147483647;  // unstable(m) of a membrane with no failing vertex
 // (an enum, not constexpr ints: View indices are taken by reference, which device code cannot
 // bind to a host constant)
 namespace slot {
-enum : int { cot = 0, g_next = 3, g_prev = 12, normal = 21, area_coef = 24, area_e = 25, vol = 26, force = 27 };
+enum : int { cot = 0, g_next = 3, g_prev = 12, normal = 21, area_coef = 24, area_e = 25, force = 26 };
 }
 
 template <class Real> struct CellForceParams {
@@ -69,6 +72,7 @@ template <class Real, class Space> struct CellForceScratch {
   Kokkos::View<Real* [kTriData], Kokkos::LayoutRight, mem> tri;
   Vec3View<Real, Space> A, x_list, f_vertex, f_ext;       // f_vertex, e_vertex: the vertex pass's share
   View1<Real, Space> B, e_vertex, e_ext;                  // f_ext, e_ext: from other membranes
+  View1<Real, Space> tri_volume;                          // r0.(r1 x r2) per triangle (see gather)
   Kokkos::View<int* [kMaxList], Kokkos::LayoutRight, mem> list;
   View1<int, Space> list_n, order;                        // order: vertices sorted along the sweep axis
   View1<Real, Space> key;                                 // their coordinate on that axis
@@ -79,6 +83,7 @@ template <class Real, class Space> struct CellForceScratch {
         x_list("membrane::x_list", n_vertices), f_vertex("membrane::f_vertex", n_vertices),
         f_ext("membrane::f_ext", n_vertices), B("membrane::bending_B", n_vertices),
         e_vertex("membrane::e_vertex", n_vertices), e_ext("membrane::e_ext", n_vertices),
+        tri_volume("membrane::tri_volume", n_triangles),
         list("membrane::list", n_vertices), list_n("membrane::list_n", n_vertices),
         order("membrane::list_order", n_vertices), key("membrane::list_key", n_vertices),
         list_valid("membrane::list_valid", n_membranes), list_overflow("membrane::list_overflow", n_membranes),
@@ -266,7 +271,7 @@ template <class Real, class Space> struct CellForces {
       s.tri(t, slot::normal) = n.x; s.tri(t, slot::normal + 1) = n.y; s.tri(t, slot::normal + 2) = n.z;
       s.tri(t, slot::area_coef) = p.k_S * ds * Real(0.5) * ic;
       s.tri(t, slot::area_e) = Real(0.5) * p.k_S * ds * ds;
-      s.tri(t, slot::vol) = dot(r[0] - o, cross(r[1] - o, r[2] - o));
+      s.tri_volume(t) = dot(r[0] - o, cross(r[1] - o, r[2] - o));
     });
   }
 
@@ -324,7 +329,7 @@ template <class Real, class Space> struct CellForces {
     if (area) {
       // every thread the same sum in triangle order
       Real sum = 0;
-      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri(t, slot::vol);
+      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri_volume(t);
       const Real vm = sum / Real(6);
       Kokkos::single(Kokkos::PerTeam(team), [&]() { volume(m) = vm; });
       dv = vm - volume0(m);
