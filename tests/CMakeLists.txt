@@ -45,3 +45,9 @@ if(MPCFLOW_PYTHON3)
   add_test(NAME bending-spectrum COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bending_spectrum_test.py)
   set_tests_properties(bending-spectrum PROPERTIES TIMEOUT 300)
 endif()
+
+# Diagnostic, not a test: replays and classifies the leaks of a run traced with run.leak_trace.
+if(NOT MPCFLOW_SANITIZE)
+  add_executable(mpcflow-leak-replay tools/leak_replay.cpp)
+  target_link_libraries(mpcflow-leak-replay PRIVATE mpcflow_lib mpcflow_reference GTest::gtest)
+endif()

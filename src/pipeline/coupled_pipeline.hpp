@@ -25,6 +25,7 @@
 #include "src/io/checkpoint_views.hpp"
 #include "src/io/membrane_snapshots.hpp"
 #include "src/pipeline/capillary_sample.hpp"
+#include "src/pipeline/leak_trace.hpp"
 #include "src/pipeline/membrane_pipeline.hpp"
 #include "src/pipeline/stage_timer.hpp"
 #include "src/pipeline/solvent_sample.hpp"
@@ -59,7 +60,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         stream_{Real(s.solvent.dt), Real(s.solvent.gravity), grid_.Lx(), grid_.Ly(), grid_.Lz()},
         reorder_every_(s.run.reorder_every),
         check_every_(s.run.sync_every > 0 ? s.run.sync_every : 1),
-        leak_every_(s.run.sync_every > 0 ? s.run.sync_every : 10),
+        leak_every_(s.run.leak_trace ? 1 : s.run.sync_every > 0 ? s.run.sync_every : 10),
         profile_geom_(profile),
         capillary_(capillary_setup(s)),
         profile_bins_("mpcflow::profile_bins", n_bins),
@@ -95,6 +96,9 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     // labels: inside membrane k or outside (-1), by the point-in-mesh test at the start
     coupling::build_mesh_inside(Small(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     coupling::label_particles(Exec(), state_.x, label_, inside_);
+    if (s.run.leak_trace)
+      trace_ = std::make_unique<LeakTrace<Real, Exec, Small>>(
+          LeakTraceSetup{s.box.lx, s.box.ly, s.box.lz, s.box.cell, s.solvent.dt, s.solvent.gravity, s.wall.type, s.wall.radius, s.wall.width});
     Kokkos::fence();
   }
 
@@ -114,6 +118,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       bounce_.m.tri = tri;
       bounce_.m.x0 = ms_.x0;
       bounce_.m.x1 = ms_.x;
+      if (trace_) trace_->before_stream(state_.x, state_.v, tri);
       stage_(1, [&] {
         coupling::bin_triangles(Small(), bounce_.m.bins, tri, ms_.x0, ms_.x, ms_.membrane_id, ms_.n_membranes(),
                                 coupling::box_of(grid_), Real(0.5) * grid_.a, bounce_.p.push, false);
@@ -145,7 +150,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                                  coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
     });
     counts_.particle_steps += state_.size();
-    if (step % uint32_t(leak_every_) == 0) stage_(7, [&] { leak_check(); });
+    if (step % uint32_t(leak_every_) == 0) stage_(7, [&] { leak_check(step); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
@@ -228,6 +233,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                           "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,lmax,rmax,ldmp,h_front,"
                           "h_rear,shape_class,bounces,leaks,leaks_not_restored,flips_accepted\n" + series_.str());
     snapshots_.write(dir);
+    if (trace_) trace_->write(dir);
     write_membrane_snapshot(dir, snapshot(last_step_));
   }
 
@@ -298,13 +304,14 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
   // Stage helpers; public because nvcc's extended (device) lambdas need a public enclosing function.
-  void leak_check() {
+  void leak_check(int64_t step) {
     const Exec exec;
     const auto tri = ms_.topo.triangles;
     coupling::build_mesh_inside(Small(), inside_, tri, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     // the bins at the final positions and bonds (flips changed the bounce-back's triangles)
     coupling::bin_triangles(Small(), near_, tri, ms_.x, ms_.x, ms_.membrane_id, ms_.n_membranes(), coupling::box_of(grid_),
                             Real(0.5) * grid_.a, bounce_.p.push, false);
+    if (trace_ && trace_->after_step(step, label_, state_.x, inside_, near_, bounce_.hits, ms_.x0, ms_.x, tri) == 0) return;
     const auto c = coupling::check_leaks(exec, state_.x, label_, state_.cells, shift_, grid_, inside_, near_, bounce_.p.push);
     counts_.leaks += c.wrong;
     counts_.not_restored += c.wrong - c.restored;
@@ -386,6 +393,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   coupling::MembraneBounce<Real, Exec, Wall> bounce_;
   coupling::MeshInside<Real, Exec> inside_;
   coupling::TriangleBins<Real, Exec> near_;
+  std::unique_ptr<LeakTrace<Real, Exec, Small>> trace_;  // run.leak_trace only
   CouplingCounts counts_;
   std::ostringstream series_;
   int64_t last_step_ = 0;

@@ -155,6 +155,7 @@ Scene parse_scene(const toml::table& table) {
   r.sync_every = int(in.integer("run.sync_every", r.sync_every, 0, 100000));
   r.checkpoint_every = in.integer("run.checkpoint_every", r.checkpoint_every, 0, int64_t(1) << 40);
   r.precision = in.choice("run.precision", r.precision, {"double", "float"});
+  r.leak_trace = in.boolean("run.leak_trace", r.leak_trace);
 
   auto& b = s.box;
   b.cell = in.real("box.cell", b.cell, Range::positive());

@@ -21,6 +21,7 @@ struct RunSection {
   int sync_every = 0;        // stage timing and escape checks every n steps (0: 1 on host, 16 on a GPU)
   int64_t checkpoint_every = 10000;  // DIR/checkpoint every n steps (0: only at the end and on a signal)
   std::string precision = "double";
+  bool leak_trace = false;   // debug: leak check every step, leaked particles traced (leak_trace.hpp)
 };
 struct BoxSection {
   double lx = 18, ly = 18, lz = 80;  // box lengths (multiples of the cell size)
