@@ -18,8 +18,12 @@
 //    next segment starts strictly on its side whatever the round-off), and reflected with the
 //    no-slip rule u' = 2 u_w - u, u = its velocity at the hit, u_w = sum_k w_k (x1_k - x0_k)/h the
 //    triangle's velocity at the hit point (barycentric w). The impulse J = m (u - u') is recorded.
-// then the rest of the step is flown the same way. After `max_hits` reflections in one step the
-// particle stays at its last contact point for the rest of the step (counted: `capped`).
+// then the rest of the step is flown the same way. After `max_hits` reflections in one step (a
+// particle trapped in a narrow crease, bouncing between its two sides) the particle rides with
+// the triangle's material point of its last contact (displacement u_w times the rest of the
+// step), so it stays on its side while the crease moves (counted: `capped`); its velocity is the
+// reflected one (the impulse recorded is that of the reflection). Stopping it where it was let
+// the moving triangles sweep past it (docs/physics.md §7, leak causes).
 //
 // Momentum: the hits are recorded (atomic slot, any order) and folded afterwards in the order of
 // (particle, hit number) by one work item: vertex k gets w_k J / M_v. Total linear momentum is
@@ -170,6 +174,7 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
       if (++n_hit == 2) Kokkos::atomic_increment(&hits.stats(1));
       if (n_hit == p.max_hits) {
         Kokkos::atomic_increment(&hits.stats(2));
+        r = r + (h - t0) * uw;
         return;
       }
     }

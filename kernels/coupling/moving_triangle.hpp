@@ -86,19 +86,20 @@ template <class Real> KOKKOS_INLINE_FUNCTION Real bracketed_root(const Cubic<Rea
 }
 
 // Earliest s in (0, 1] at which the particle crosses the triangle; returns false if none.
-// On success w holds the barycentric weights and n the normal at the hit, f0_sign the side the
-// particle came from (the sign of f(0)).
+// On success w holds the barycentric weights and n the normal at the hit, and f0 has the sign
+// of the side the particle came from: that of f just before the root (the value at the start
+// of its monotone piece), not f(0), which differs when the path first crossed the plane outside
+// the triangle (a particle grazing a triangle whose plane tilts; docs/physics.md §7, leak causes).
 template <class Real>
 KOKKOS_INLINE_FUNCTION bool earliest_crossing(const MovingTriangle<Real>& tri, Real bary_tol, Real& s_hit, Real w[3],
                                               Vec3<Real>& n, Real& f0) {
   const Cubic<Real> f = tri.cubic();
-  f0 = f.c0;
-  if (f0 == Real(0)) return false;
+  if (f.c0 == Real(0)) return false;
   Real br[4];
   br[0] = Real(0);
   const int nc = roots_in_unit(Real(3) * f.c3, Real(2) * f.c2, f.c1, br + 1);
   br[nc + 1] = Real(1);
-  Real flo = f0;
+  Real flo = f.c0;
   for (int k = 0; k <= nc; ++k) {
     const Real lo = br[k], hi = br[k + 1];
     const Real fhi = f(hi);
@@ -107,6 +108,7 @@ KOKKOS_INLINE_FUNCTION bool earliest_crossing(const MovingTriangle<Real>& tri, R
       tri.barycentric(s, w, n);
       if (w[0] >= -bary_tol && w[1] >= -bary_tol && w[2] >= -bary_tol) {
         s_hit = s;
+        f0 = flo;
         return true;
       }
     }

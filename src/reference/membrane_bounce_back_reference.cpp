@@ -3,7 +3,9 @@
 // to x1; the coplanarity volume (p - a).((b - a) x (c - a)) is a cubic in s, its real roots in
 // (0, 1] come from the closed form (trigonometric for three roots, Cardano for one, quadratic and
 // linear forms when the leading coefficients vanish), each polished by Newton steps; the first
-// root whose point is inside the triangle is the crossing. Walls as in stream_reference.
+// root whose point is inside the triangle is the crossing, and the particle is put back on the
+// side f has just before that root (midway from the previous root), which is not the side at
+// s = 0 when the path crossed the plane outside the triangle first. Walls as in stream_reference.
 #include <algorithm>
 #include <cmath>
 #include "src/reference/coupling_reference.hpp"
@@ -127,7 +129,10 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
         std::sort(roots.begin(), roots.end());
         for (size_t k = 1; k < roots.size(); ++k)
           if (roots[k] - roots[k - 1] < amb && roots[k] > -amb && roots[k - 1] < 1 + amb) out.ambiguous[i] = 1;
+        double before = 0;  // the previous root in (0, s): the side the particle came from is f's between
         for (double s : roots) {
+          const double side = before > 0 ? f(0.5 * (before + s)) : f0;
+          if (s > 0) before = s;
           // a crossing right at the start or the end of the segment (a root just below 0 is the
           // triangle the particle was pushed off: it moves away, no tie)
           if ((s > 0 && s < amb) || std::fabs(s - 1) < amb) out.ambiguous[i] = 1;
@@ -148,7 +153,7 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
             best.tri = int(t);
             for (int k = 0; k < 3; ++k) best.w[k] = w[k];
             best.n = n;
-            best.f0 = f0;
+            best.f0 = side != 0 ? side : f0;
           }
           break;
         }
@@ -189,8 +194,9 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
       t0 = Real(double(t0) + t_hit);
       ++out.hits;
       if (++n_hit == 2) ++out.multi;
-      if (n_hit == spec.max_hits) {
+      if (n_hit == spec.max_hits) {  // trapped: rides with the triangle's point for the rest of the step
         ++out.capped;
+        for (int c = 0; c < 3; ++c) r[c] = Real(double(r[c]) + (spec.h - double(t0)) * uw[c]);
         break;
       }
     }

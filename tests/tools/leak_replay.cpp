@@ -121,11 +121,17 @@ KernelOut run_kernel(const Trace& t, const Wall& wall, const V3& r0, const V3& u
 // reflection, wall) with every triangle tested, in long double, no barycentric tolerance.
 struct LdHit {
   int tri;
-  LD s, t, w[3], wmin_other;  // wmin_other: the largest min-weight of another triangle's root within 1e-6 of s
+  LD s, t, w[3];
+  bool side_not_f0;  // the side before the root is not that at the segment's start (earlier plane crossing)
+};
+struct LdSegment {
+  LD t0, f0, f1;  // start time; f at the segment's ends for the first triangle hit
+  std::array<LD, 3> r, u;
 };
 struct LdOut {
   std::array<LD, 3> r;
   std::vector<LdHit> hits;
+  std::vector<LdSegment> segments;
 };
 LD nearest(LD x, LD L) { return x - L * std::floor(x / L + 0.5L); }
 
@@ -135,7 +141,7 @@ LdOut run_ld(const Trace& t, const V3& r0, const V3& u0) {
   std::array<LD, 3> r{r0[0], r0[1], r0[2]}, u{u0[0], u0[1], u0[2]};
   LD t0 = 0;
   LdOut out;
-  for (int n_hit = 0, n_wall = 0; n_hit < 16 && n_wall < 64;) {
+  for (int n_hit = 0, n_wall = 0; n_wall < 64;) {
     const LD left = h - t0;
     if (!(left > 0)) break;
     const Vec3<LD> d{u[0] * left, u[1] * left, (u[2] + 0.5L * g * left) * left};
@@ -148,10 +154,11 @@ LdOut run_ld(const Trace& t, const V3& r0, const V3& u0) {
         t_wall = (-B + std::sqrt(B * B - A * C)) / A;
       }
     }
-    LdHit best{-1, 2, 0, {0, 0, 0}, -1};
+    LdHit best{-1, 2, 0, {0, 0, 0}, false};
     Vec3<LD> n_best{0, 0, 0};
     LD f0_best = 0;
     const LD frac = t0 / h;
+    LdSegment seg{t0, 0, 0, r, u};
     for (size_t k = 0; k < t.pre.tri.size(); ++k) {
       Vec3<LD> v0[3], v1[3];
       const auto& A0 = t.pre.x0[t.pre.tri[k][0]];
@@ -174,12 +181,18 @@ LdOut run_ld(const Trace& t, const V3& r0, const V3& u0) {
       mt.d = d;
       LD s, w[3], f0;
       Vec3<LD> nn;
+      if (!out.hits.empty() && int(k) == out.hits[0].tri) {
+        const auto cu = mt.cubic();
+        seg.f0 = cu(0);
+        seg.f1 = cu(1);
+      }
       if (coupling::earliest_crossing(mt, LD(0), s, w, nn, f0) && s < best.s) {
-        best = {int(k), s, s * left, {w[0], w[1], w[2]}, -1};
+        best = {int(k), s, s * left, {w[0], w[1], w[2]}, (f0 > 0) != (mt.cubic().c0 > 0)};
         n_best = nn;
         f0_best = f0;
       }
     }
+    out.segments.push_back(seg);
     if (best.tri < 0 || t_wall <= best.t) {
       const LD tt = t_wall >= left ? left : t_wall;
       r[0] += u[0] * tt;
@@ -206,7 +219,10 @@ LdOut run_ld(const Trace& t, const V3& r0, const V3& u0) {
     }
     t0 += best.t;
     out.hits.push_back(best);
-    ++n_hit;
+    if (++n_hit == 16) {  // the kernel's max_hits: rides with the triangle's point
+      for (int c = 0; c < 3; ++c) r[c] += (h - t0) * uw[c];
+      break;
+    }
   }
   for (int c = 0; c < 3; ++c) r[c] -= L[c] * std::floor(r[c] / L[c]);
   out.r = r;
@@ -255,6 +271,7 @@ int main(int argc, char** argv) {
       else
         k = run_kernel(t, walls::NoWall<double>{}, r0, u0);
       const bool same = k.r == r1;
+      const int s_kernel = side(k.r, t.pre, t.box, false);
       // reference (all pairs, closed-form cubic)
       reference::Particles<double> p{{r0}, {u0}};
       std::vector<std::array<double, 3>> vv(t.pre.x0.size(), {0, 0, 0});
@@ -266,25 +283,21 @@ int main(int argc, char** argv) {
       const V3 rld{double(o.r[0]), double(o.r[1]), double(o.r[2])};
       const int s_ld = side(rld, t.pre, t.box, false);
       if (cls == "bounce") {
-        size_t q = 0;
-        while (q < k.hits.size() && q < o.hits.size() && k.hits[q].tri == o.hits[q].tri) ++q;
-        if (q == k.hits.size() && q == o.hits.size()) cls += s_ld == label ? ":same_hits_roundoff" : ":same_hits_ld_leaks";
-        else if (q < o.hits.size() && (q == k.hits.size() || k.hits[q].tri != o.hits[q].tri)) {
-          const auto& oh = o.hits[q];
-          const LD wmin = std::min({oh.w[0], oh.w[1], oh.w[2]});
-          cls += wmin < 1e-8L ? ":missed_edge_hit" : ":missed_hit";
-          why << " ld_hit#" << q << " tri " << oh.tri << " s " << double(oh.s) << " w (" << double(oh.w[0]) << " "
-              << double(oh.w[1]) << " " << double(oh.w[2]) << ")";
-          if (q < k.hits.size()) why << " kernel_tri " << k.hits[q].tri;
-        } else {
-          cls += ":extra_kernel_hit";
-          why << " kernel_hit#" << q << " tri " << k.hits[q].tri;
-        }
+        // the run's kernel (traced hits) against the rules now (the long-double replay)
+        bool side_not_f0 = false;
+        for (const auto& oh : o.hits) side_not_f0 = side_not_f0 || oh.side_not_f0;
+        const size_t traced = lk["hits"].size();
+        if (traced == size_t(bp.max_hits)) cls += ":capped";
+        else if (side_not_f0) cls += ":push_side";
+        else cls += ":other";
+        cls += s_kernel == label ? "(fixed)" : "(NOT fixed)";
+        why << " traced hits " << traced;
+        for (const auto& h : lk["hits"]) why << " " << h[1];
       }
       ++classes[cls];
       std::cout << "step " << j["step"] << " i " << lk["i"] << " label " << label << " found " << found << " | start "
                 << s_start << " end_pre " << s_pre << " end_post " << s_post << " | kernel_replay "
-                << (same ? "bitwise" : "DIFFERS") << " hits " << k.hits.size() << " | ref side " << s_ref
+                << (same ? "bitwise" : "differs") << " side " << s_kernel << " hits " << k.hits.size() << " | ref side " << s_ref
                 << (rc.ambiguous[0] ? " (ambiguous)" : "") << " | ld side " << s_ld << " hits " << o.hits.size()
                 << " | " << cls << why.str() << "\n   r0 " << fmt(r0) << " u0 " << fmt(u0) << " r1 " << fmt(r1) << "\n";
       for (size_t q = 0; q < k.hits.size(); ++q)
@@ -294,6 +307,9 @@ int main(int argc, char** argv) {
         std::cout << "   ld hit " << q << " tri " << o.hits[q].tri << " s " << double(o.hits[q].s) << " t "
                   << double(o.hits[q].t) << " w (" << double(o.hits[q].w[0]) << " " << double(o.hits[q].w[1]) << " "
                   << double(o.hits[q].w[2]) << ")\n";
+      for (const auto& sg : o.segments)
+        std::cout << "   ld segment t0 " << double(sg.t0) << " f0 " << double(sg.f0) << " f1 " << double(sg.f1) << " u ("
+                  << double(sg.u[0]) << " " << double(sg.u[1]) << " " << double(sg.u[2]) << ")\n";
     }
   }
   std::cout << "classes:";
