@@ -12,6 +12,7 @@
 //   finish     forces with the new bonds, closing half kick, stability check
 //   collision  SRD collision with the vertices as members of mass M_v (vertex_collision.hpp)
 //   leak check every run.sync_every steps (default 10): point-in-mesh against the labels, put back (leak_check.hpp);
+//              with run.leak_trace every step, the wrong-side particles traced first (leak_trace.hpp);
 //              vertices beyond the wall stop the run (despite the vertex-wall force: docs/physics.md §7)
 //   reorder    every run.reorder_every steps, the labels permuted with the particles.
 #include <memory>
