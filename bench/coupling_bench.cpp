@@ -12,7 +12,8 @@
 // BounceBack (the stream with the bounce-back, fused with the count, plus the impulse fold);
 // Collision/rbc_capillary that of VertexCollision (the vertices' cell list and the collision
 // with them). LeakCheck, FlipVeto, VertexWall: the other coupling kernels, per solvent
-// particle-step as well, to show their share of a step.
+// particle-step as well, to show their share of a step. MovingTriangle: the crossing test alone,
+// per triangle-chord pair.
 #include <benchmark/benchmark.h>
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
@@ -25,6 +26,7 @@
 #include "kernels/membrane/topology_rebuild.hpp"
 #include "kernels/walls/cylinder_wall.hpp"
 #include <fstream>
+#include <random>
 #include <sstream>
 #include "src/pipeline/coupled_pipeline.hpp"
 #include "src/pipeline/pipeline.hpp"
@@ -152,6 +154,53 @@ template <class Real> void BM_TriangleBins(benchmark::State& state) {
   });
 }
 
+// The crossing test alone (moving_triangle.hpp), one earliest_crossing per item: the RBC's
+// triangles moving x0 -> x1 against 2^18 chords of a step's length (u h, |u| ~ 2) from points
+// within 0.05 of the triangles' start centroids (counter: the fraction that hits). Items: crossings tested.
+template <class Real> void BM_MovingTriangle(benchmark::State& state) {
+  CellInCapillary<Real> c;
+  const int n = 1 << 18;
+  Kokkos::View<coupling::MovingTriangle<Real>*, Exec::memory_space> cases("bench::cases", n);
+  auto h = Kokkos::create_mirror_view(cases);
+  const auto tri = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c.mb.m.tri);
+  const auto x0 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c.mb.m.x0);
+  const auto x1 = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), c.mb.m.x1);
+  std::mt19937 gen(1u);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < n; ++i) {
+    const int t = i % int(tri.extent(0));
+    Vec3<Real> p{0, 0, 0}, v0[3], v1[3];
+    for (int k = 0; k < 3; ++k) {
+      v0[k] = load3(x0, tri(t, k));
+      v1[k] = load3(x1, tri(t, k));
+      p += (Real(1) / Real(3)) * v0[k];
+    }
+    p += Vec3<Real>{Real(0.05 * u(gen)), Real(0.05 * u(gen)), Real(0.05 * u(gen))};
+    auto& m = h(i);
+    m.a = v0[0] - p;
+    m.b = v0[1] - p;
+    m.c = v0[2] - p;
+    m.da = v1[0] - v0[0];
+    m.db = v1[1] - v0[1];
+    m.dc = v1[2] - v0[2];
+    m.d = Vec3<Real>{Real(0.05 * u(gen)), Real(0.05 * u(gen)), Real(0.05 * u(gen))};
+  }
+  Kokkos::deep_copy(cases, h);
+  const Real tol = c.mb.p.bary_tol;
+  int hits = 0;
+  timed_loop(state, n, [&] {
+    Kokkos::parallel_reduce(
+        "bench::moving_triangle", Kokkos::RangePolicy<Exec>(0, n),
+        KOKKOS_LAMBDA(const int i, int& sum) {
+          Real s, w[3], f0;
+          Vec3<Real> nrm;
+          sum += coupling::earliest_crossing(cases(i), tol, s, w, nrm, f0) ? 1 : 0;
+        },
+        hits);
+  });
+  state.counters["hit_fraction"] = double(hits) / n;
+}
+
 // The SRD collision of the same state without and with the vertices (their cell list included).
 template <class Real> void BM_Collision(benchmark::State& state) {
   CellInCapillary<Real> c;
@@ -216,7 +265,8 @@ void BM_SolventStepSameScene(benchmark::State& state) {
 template <class Real> void register_all(const char* precision) {
   const std::pair<const char*, void (*)(benchmark::State&)> kernels[] = {
       {"StreamCount", BM_StreamCount<Real>},   {"BounceBack", BM_BounceBack<Real>},
-      {"TriangleBins", BM_TriangleBins<Real>}, {"Collision", BM_Collision<Real>},
+      {"TriangleBins", BM_TriangleBins<Real>}, {"MovingTriangle", BM_MovingTriangle<Real>},
+      {"Collision", BM_Collision<Real>},
       {"VertexCollision", BM_VertexCollision<Real>}, {"LeakCheck", BM_LeakCheck<Real>},
       {"FlipVeto", BM_FlipVeto<Real>},         {"VertexWall", BM_VertexWall<Real>}};
   for (const auto& [name, fn] : kernels) {

@@ -1,8 +1,12 @@
-// Membrane vertices in the SRD collision (kernels/coupling/vertex_collision.hpp) against the
-// reference on random input; conservation without thermostat; equipartition with it.
+// Membrane vertices in the SRD collision (kernels/coupling/vertex_collision.hpp) against their
+// twin (src/reference/vertex_collision_reference.cpp) on random input: the vertices' cell list
+// exactly (same wrap and cell arithmetic in Real), the collision to a tolerance (the twin sums in
+// double, the kernel in Real, as the solvent collision test); conservation without thermostat;
+// equipartition with it.
 #include <gtest/gtest.h>
 #include "kernels/coupling/vertex_collision.hpp"
 #include "kernels/observables/cell_temperature.hpp"
+#include "src/reference/vertex_collision_reference.hpp"
 #include "tests/coupling_fixtures.hpp"
 
 using namespace mpcflow;
@@ -48,8 +52,8 @@ void check_collision(const reference::BoxSpec<Real>& box, const reference::WallS
   std::vector<int> cell_ref;
   std::vector<std::vector<int>> members_ref;
   reference::cell_list_reference(p, arr(s), box, cell_ref, members_ref);
-  reference::srd_collision_with_vertices_reference(p, members_ref, arr(s), box, spec,
-                                                   {alpha, 1.0, Thermo, fill, mirror, 3u, 9u}, vert, 10.0);
+  reference::vertex_collision_reference(p, members_ref, arr(s), box, spec, {alpha, 1.0, Thermo, fill, mirror, 3u, 9u},
+                                        vert, 10.0);
   const auto vr = from_view(v), vvr = from_view(vv);
   for (size_t i = 0; i < p.r.size(); ++i)
     for (int d = 0; d < 3; ++d)
@@ -59,6 +63,43 @@ void check_collision(const reference::BoxSpec<Real>& box, const reference::WallS
       ASSERT_NEAR(vvr[j][d], vert.v[j][d], collision_tol<Real>() * (1 + std::fabs(vert.v[j][d]))) << "vertex " << j;
 }
 }  // namespace
+
+// The vertices' cell list equals the twin's exactly (same cell per vertex, same members in
+// vertex order), for vertices up to a box length outside the box on every axis and on the
+// wrap's edges (0, L, just below 0 and 2L, where float rounds r - L floor(r / L) to L).
+TYPED_TEST(VertexCollision, CellListMatchesTwin) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  auto vert = random_vertices<Real>(3000, box, reference::WallSpec<Real>{}, 21u);
+  std::mt19937_64 gen(22u);
+  std::uniform_int_distribution<int> image(-1, 1);
+  const Real L[3] = {box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  for (auto& r : vert.r)
+    for (int d = 0; d < 2; ++d) r[d] += L[d] * Real(image(gen));
+  for (int d = 0; d < 3; ++d)
+    for (const Real x : {Real(0), L[d], Real(-1e-9), Real(2) * L[d] - Real(1e-9) * L[d]}) {
+      std::array<Real, 3> r{Real(2.5), Real(3.5), Real(4.5)};
+      r[d] = x;
+      vert.r.push_back(r);
+    }
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(5u, 3u, box.a);
+  solvent::CellList<Exec> vcl(int(vert.r.size()), g.n_cells(), 0);
+  coupling::build_vertex_cell_list(Exec(), to_view<Real, Exec>(vert.r, "vx"), s, g, vcl);
+  std::vector<int> cell_ref;
+  std::vector<std::vector<int>> members_ref;
+  reference::vertex_cell_list_reference(vert.r, arr(s), box, cell_ref, members_ref);
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vcl.cell);
+  auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vcl.offset);
+  auto mem = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vcl.members);
+  std::vector<int> cell_k(cell.data(), cell.data() + vert.r.size());
+  std::vector<std::vector<int>> members_k(g.n_cells());
+  for (int c = 0; c < g.n_cells(); ++c)
+    for (int j = off(c); j < off(c + 1); ++j) members_k[c].push_back(mem(j));
+  EXPECT_EQ(cell_k, cell_ref);
+  EXPECT_EQ(members_k, members_ref);
+}
 
 TYPED_TEST(VertexCollision, BulkMatchesReference) {
   using Real = typename TypeParam::Real;

@@ -37,16 +37,6 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
                                   const SurfaceSpec& surface, std::vector<std::array<double, 3>>& vertex_v,
                                   const BounceSpec& spec);
 
-// The SRD collision (srd_collision_reference) with membrane vertices of mass vertex_mass as
-// further members: the vertices are sorted into the shifted cells (positions wrapped into the
-// box), the cell mean is mass-weighted over solvent, vertices and virtual particles, vertices are
-// rotated and rescaled like the solvent, the thermostat's Gamma shape is 3(n_all - 1)/2.
-template <class Real>
-void srd_collision_with_vertices_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
-                                           std::array<Real, 3> shift, const BoxSpec<Real>& box,
-                                           const WallSpec<Real>& wall, const CollisionSpec& spec,
-                                           Particles<Real>& vertices, double vertex_mass);
-
 // Label of each point for the surface at x1: the lowest membrane whose winding number (sum of
 // the triangles' solid angles, Van Oosterom & Strackee 1983, over 4 pi; triangles unwrapped to
 // the image nearest the point) exceeds 1/2, else -1.

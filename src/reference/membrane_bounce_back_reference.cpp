@@ -1,12 +1,11 @@
 // Reference bounce-back on moving triangles: every particle against every triangle. The
 // particle flies its chord r + s d over the rest of the step; vertex i moves linearly from x0
-// to x1; the coplanarity volume (p - a).((b - a) x (c - a)) is a cubic in s, its real roots in
-// (0, 1] come from the closed form (trigonometric for three roots, Cardano for one, quadratic and
-// linear forms when the leading coefficients vanish), each polished by Newton steps; the first
-// root whose point is inside the triangle is the crossing. Walls as in stream_reference.
+// to x1; the earliest crossing with each triangle is moving_triangle_reference's (closed-form
+// cubic); the earliest over all triangles wins. Walls as in stream_reference.
 #include <algorithm>
 #include <cmath>
 #include "src/reference/coupling_reference.hpp"
+#include "src/reference/moving_triangle_reference.hpp"
 #include "src/reference/vector_ops.hpp"
 #include "src/reference/wall_reference.hpp"
 
@@ -14,35 +13,6 @@ namespace mpcflow::reference {
 namespace {
 using namespace vec;
 double nearest_image(double x, double L) { return x - L * std::floor(x / L + 0.5); }
-
-// Real roots of c3 s^3 + c2 s^2 + c1 s + c0, unsorted.
-std::vector<double> cubic_roots(double c0, double c1, double c2, double c3) {
-  std::vector<double> r;
-  const double scale = std::fabs(c0) + std::fabs(c1) + std::fabs(c2) + std::fabs(c3);
-  if (scale == 0) return r;
-  if (std::fabs(c3) < 1e-12 * scale) {
-    if (std::fabs(c2) < 1e-12 * scale) {
-      if (c1 != 0) r.push_back(-c0 / c1);
-      return r;
-    }
-    const double disc = c1 * c1 - 4 * c2 * c0;
-    if (disc < 0) return r;
-    const double q = -0.5 * (c1 + std::copysign(std::sqrt(disc), c1));
-    r.push_back(q / c2);
-    if (q != 0) r.push_back(c0 / q);
-    return r;
-  }
-  const double A = c2 / c3, B = c1 / c3, C = c0 / c3;
-  const double Q = (A * A - 3 * B) / 9, R = (2 * A * A * A - 9 * A * B + 27 * C) / 54;
-  if (R * R < Q * Q * Q) {
-    const double theta = std::acos(R / std::sqrt(Q * Q * Q));
-    for (int k = 0; k < 3; ++k) r.push_back(-2 * std::sqrt(Q) * std::cos((theta + 2 * M_PI * k) / 3) - A / 3);
-  } else {
-    const double a = -std::copysign(std::cbrt(std::fabs(R) + std::sqrt(R * R - Q * Q * Q)), R);
-    r.push_back(a + (a != 0 ? Q / a : 0) - A / 3);
-  }
-  return r;
-}
 
 struct Crossing {
   double s = 2;
@@ -100,57 +70,22 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
         }
         if (apart) continue;
         const double frac = double(t0) / double(h);
-        V3 a[3], da[3];
+        MovingTriangleCase mt;
         for (int k = 0; k < 3; ++k) {
-          a[k] = add(v0[k], scale(frac, sub(v1[k], v0[k])));
-          da[k] = sub(v1[k], a[k]);
+          mt.x[k] = add(v0[k], scale(frac, sub(v1[k], v0[k])));
+          mt.dx[k] = sub(v1[k], mt.x[k]);
         }
-        // f(s) = (s d - a(s)) . (e1(s) x e2(s)), expanded by sampling it at four points (exact for a cubic)
-        auto f = [&](double s) {
-          const V3 as = add(a[0], scale(s, da[0]));
-          const V3 e1 = sub(add(a[1], scale(s, da[1])), as), e2 = sub(add(a[2], scale(s, da[2])), as);
-          return dot(sub(scale(s, dd), as), cross(e1, e2));
-        };
-        const double f0 = f(0), fa = f(1.0 / 3), fb = f(2.0 / 3), f1 = f(1);
-        // Lagrange interpolation through s = 0, 1/3, 2/3, 1 -> monomial coefficients
-        const double c0 = f0;
-        const double c1 = (-11 * f0 + 18 * fa - 9 * fb + 2 * f1) / 2;
-        const double c2 = (18 * f0 - 45 * fa + 36 * fb - 9 * f1) / 2;
-        const double c3 = (-9 * f0 + 27 * fa - 27 * fb + 9 * f1) / 2;
-        if (f0 == 0) continue;
-        std::vector<double> roots = cubic_roots(c0, c1, c2, c3);
-        for (double& s : roots)
-          for (int it = 0; it < 4; ++it) {
-            const double df = c1 + s * (2 * c2 + 3 * c3 * s);
-            if (df != 0) s -= f(s) / df;
-          }
-        std::sort(roots.begin(), roots.end());
-        for (size_t k = 1; k < roots.size(); ++k)
-          if (roots[k] - roots[k - 1] < amb && roots[k] > -amb && roots[k - 1] < 1 + amb) out.ambiguous[i] = 1;
-        for (double s : roots) {
-          // a crossing right at the start or the end of the segment (a root just below 0 is the
-          // triangle the particle was pushed off: it moves away, no tie)
-          if ((s > 0 && s < amb) || std::fabs(s - 1) < amb) out.ambiguous[i] = 1;
-          if (s <= 0 || s > 1) continue;
-          const V3 as = add(a[0], scale(s, da[0]));
-          const V3 e1 = sub(add(a[1], scale(s, da[1])), as), e2 = sub(add(a[2], scale(s, da[2])), as);
-          const V3 q = sub(scale(s, dd), as), n = cross(e1, e2);
-          double w[3];
-          w[1] = dot(cross(q, e2), n) / dot(n, n);
-          w[2] = dot(cross(e1, q), n) / dot(n, n);
-          w[0] = 1 - w[1] - w[2];
-          const double wmin = std::min({w[0], w[1], w[2]});
-          if (std::fabs(wmin + spec.bary_tol) < amb) out.ambiguous[i] = 1;
-          if (wmin < -spec.bary_tol) continue;
-          all_s.push_back(s);
-          if (s < best.s) {
-            best.s = s;
-            best.tri = int(t);
-            for (int k = 0; k < 3; ++k) best.w[k] = w[k];
-            best.n = n;
-            best.f0 = f0;
-          }
-          break;
+        mt.d = dd;
+        const TriangleCrossing c = earliest_crossing_reference(mt, spec.bary_tol, {amb, 0});
+        if (c.ambiguous) out.ambiguous[i] = 1;
+        if (!c.hit) continue;
+        all_s.push_back(c.s);
+        if (c.s < best.s) {
+          best.s = c.s;
+          best.tri = int(t);
+          for (int k = 0; k < 3; ++k) best.w[k] = c.w[k];
+          best.n = c.n;
+          best.f0 = c.f0;
         }
       }
       for (double s : all_s)

@@ -52,4 +52,17 @@ template <class Real>
 void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
                              std::array<Real, 3> shift, const BoxSpec<Real>& box,
                              const WallSpec<Real>& wall, const CollisionSpec& spec);
+// Further members of the cells (membrane vertices, vertex_collision_reference.hpp): their
+// velocities (updated in place), the members of each cell, their mass in solvent masses.
+template <class Real> struct ExtraCellMembers {
+  std::vector<std::array<Real, 3>>& v;
+  const std::vector<std::vector<int>>& members;
+  double mass;
+};
+// The same collision with them: mass-weighted cell means, rotated and rescaled like the solvent,
+// the thermostat's Gamma shape 3(n_all - 1)/2 counting them.
+template <class Real>
+void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                             std::array<Real, 3> shift, const BoxSpec<Real>& box, const WallSpec<Real>& wall,
+                             const CollisionSpec& spec, const ExtraCellMembers<Real>& extra);
 }  // namespace mpcflow::reference

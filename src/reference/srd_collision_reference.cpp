@@ -5,10 +5,10 @@
 // the thermostat, the relative kinetic energy about the real mean is rescaled to a Gamma(3(n-1)/2,
 // kT) draw (Marsaglia–Tsang with the same random stream as the kernel). Mirror mode: the
 // virtual particles are first the images (-v) of the fill - n real particles nearest the wall.
-// With membrane vertices (srd_collision_with_vertices_reference) the means are mass-weighted.
+// With further members (membrane vertices, vertex_collision_reference.cpp) the means are
+// mass-weighted.
 #include <algorithm>
 #include <cmath>
-#include "src/reference/coupling_reference.hpp"
 #include "src/reference/random_reference.hpp"
 #include "src/reference/wall_reference.hpp"
 
@@ -38,16 +38,17 @@ double gamma_draw(double shape, RandomStream& rng) {
   }
 }
 
-// The collision of every cell; `vert` (may be null) are further members of mass vmass, listed
-// per cell in vmembers: mass-weighted means, rotated and rescaled like the solvent.
+// The collision of every cell; `extra` (may be null): further members, mass-weighted means,
+// rotated and rescaled like the solvent.
 template <class Real>
 void collide(Particles<Real>& p, const std::vector<std::vector<int>>& members, std::array<Real, 3> shift,
-             const BoxSpec<Real>& box, const WallSpec<Real>& wall, const CollisionSpec& spec, Particles<Real>* vert,
-             const std::vector<std::vector<int>>& vmembers, double vmass) {
+             const BoxSpec<Real>& box, const WallSpec<Real>& wall, const CollisionSpec& spec,
+             const ExtraCellMembers<Real>* extra) {
+  static const std::vector<int> none;
+  const double vmass = extra ? extra->mass : 0.0;
   for (size_t c = 0; c < members.size(); ++c) {
     const auto& list = members[c];
-    static const std::vector<int> none;
-    const auto& vlist = vert ? vmembers[c] : none;
+    const auto& vlist = extra ? extra->members[c] : none;
     const int n = int(list.size()), n_all = n + int(vlist.size());
     if (n_all == 0) continue;
     std::array<double, 3> total{0, 0, 0};
@@ -55,7 +56,7 @@ void collide(Particles<Real>& p, const std::vector<std::vector<int>>& members, s
       for (int d = 0; d < 3; ++d) total[d] += p.v[i][d];
     double real_mass = n;
     for (int j : vlist) {
-      for (int d = 0; d < 3; ++d) total[d] += vmass * vert->v[j][d];
+      for (int d = 0; d < 3; ++d) total[d] += vmass * extra->v[j][d];
       real_mass += vmass;
     }
     std::array<double, 3> u;
@@ -92,7 +93,7 @@ void collide(Particles<Real>& p, const std::vector<std::vector<int>>& members, s
       for (int i : list)
         for (int d = 0; d < 3; ++d) e += 0.5 * (p.v[i][d] - u[d]) * (p.v[i][d] - u[d]);
       for (int j : vlist)
-        for (int d = 0; d < 3; ++d) e += 0.5 * vmass * (vert->v[j][d] - u[d]) * (vert->v[j][d] - u[d]);
+        for (int d = 0; d < 3; ++d) e += 0.5 * vmass * (extra->v[j][d] - u[d]) * (extra->v[j][d] - u[d]);
       // 3(n_all - 1) quadratic degrees of freedom whatever the masses
       const double target = spec.kT * gamma_draw(1.5 * (n_all - 1), ar);
       if (e > 0) scale = std::sqrt(target / e);
@@ -113,7 +114,7 @@ void collide(Particles<Real>& p, const std::vector<std::vector<int>>& members, s
       }
     };
     for (int i : list) update(p.v[i]);
-    for (int j : vlist) update(vert->v[j]);
+    for (int j : vlist) update(extra->v[j]);
   }
 }
 }  // namespace
@@ -122,37 +123,22 @@ template <class Real>
 void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
                              std::array<Real, 3> shift, const BoxSpec<Real>& box,
                              const WallSpec<Real>& wall, const CollisionSpec& spec) {
-  collide<Real>(p, members, shift, box, wall, spec, nullptr, {}, 0.0);
+  collide<Real>(p, members, shift, box, wall, spec, nullptr);
 }
-
 template <class Real>
-void srd_collision_with_vertices_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
-                                           std::array<Real, 3> shift, const BoxSpec<Real>& box,
-                                           const WallSpec<Real>& wall, const CollisionSpec& spec,
-                                           Particles<Real>& vertices, double vertex_mass) {
-  // the vertices' cells: positions wrapped into the box (membranes are not wrapped)
-  Particles<Real> wrapped = vertices;
-  const double L[3] = {double(box.a) * box.nx, double(box.a) * box.ny, double(box.a) * box.nz};
-  for (auto& r : wrapped.r)
-    for (int d = 0; d < 3; ++d) r[d] = Real(r[d] - L[d] * std::floor(r[d] / L[d]));
-  std::vector<int> cell;
-  std::vector<std::vector<int>> vmembers;
-  cell_list_reference(wrapped, shift, box, cell, vmembers);
-  collide<Real>(p, members, shift, box, wall, spec, &vertices, vmembers, vertex_mass);
+void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
+                             std::array<Real, 3> shift, const BoxSpec<Real>& box, const WallSpec<Real>& wall,
+                             const CollisionSpec& spec, const ExtraCellMembers<Real>& extra) {
+  collide<Real>(p, members, shift, box, wall, spec, &extra);
 }
-template void srd_collision_with_vertices_reference<float>(Particles<float>&, const std::vector<std::vector<int>>&,
-                                                           std::array<float, 3>, const BoxSpec<float>&,
-                                                           const WallSpec<float>&, const CollisionSpec&,
-                                                           Particles<float>&, double);
-template void srd_collision_with_vertices_reference<double>(Particles<double>&, const std::vector<std::vector<int>>&,
-                                                            std::array<double, 3>, const BoxSpec<double>&,
-                                                            const WallSpec<double>&, const CollisionSpec&,
-                                                            Particles<double>&, double);
 
-template void srd_collision_reference<float>(Particles<float>&, const std::vector<std::vector<int>>&,
-                                             std::array<float, 3>, const BoxSpec<float>&,
-                                             const WallSpec<float>&, const CollisionSpec&);
-template void srd_collision_reference<double>(Particles<double>&, const std::vector<std::vector<int>>&,
-                                              std::array<double, 3>, const BoxSpec<double>&,
-                                              const WallSpec<double>&, const CollisionSpec&);
+#define MPCFLOW_INSTANTIATE(R)                                                                                       \
+  template void srd_collision_reference<R>(Particles<R>&, const std::vector<std::vector<int>>&, std::array<R, 3>,     \
+                                           const BoxSpec<R>&, const WallSpec<R>&, const CollisionSpec&);              \
+  template void srd_collision_reference<R>(Particles<R>&, const std::vector<std::vector<int>>&, std::array<R, 3>,     \
+                                           const BoxSpec<R>&, const WallSpec<R>&, const CollisionSpec&,               \
+                                           const ExtraCellMembers<R>&);
+MPCFLOW_INSTANTIATE(float)
+MPCFLOW_INSTANTIATE(double)
+#undef MPCFLOW_INSTANTIATE
 }  // namespace mpcflow::reference
