@@ -153,7 +153,7 @@ struct Generator {
     const V3 e1 = sub(add(X[1], scale(s_star, dX[1])), a), e2 = sub(add(X[2], scale(s_star, dX[2])), a);
     const V3 de1 = sub(dX[1], dX[0]), de2 = sub(dX[2], dX[0]);
     const V3 n = cross(e1, e2);
-    const V3 dn = add(add(cross(e1, de2), cross(de1, e2)), scale(2 * s_star, cross(de1, de2)));
+    const V3 dn = add(cross(e1, de2), cross(de1, e2));  // n'(s_star): e1, e2 are taken at s_star
     const V3 q = add(scale(w_star[1], e1), scale(w_star[2], e2));
     const V3 P = add(a, q);
     const V3 nh = scale(1 / len(n), n);
@@ -252,6 +252,22 @@ std::vector<std::pair<std::string, std::vector<reference::MovingTriangleCase>>> 
   return cats;
 }
 
+// x, dx, d to the last digit (a failing case can be rerun)
+std::string describe(const reference::MovingTriangleCase& c) {
+  std::string out = "x, dx, d =";
+  char buf[32];
+  auto put = [&](const V3& v) {
+    for (double q : v) {
+      std::snprintf(buf, sizeof buf, " %.17g", q);
+      out += buf;
+    }
+  };
+  for (const auto& v : c.x) put(v);
+  for (const auto& v : c.dx) put(v);
+  put(c.d);
+  return out;
+}
+
 template <class Real> double max_abs_diff(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::max({std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] - b[2])});
 }
@@ -285,7 +301,7 @@ template <class Real, class Exec> void check_against_twin() {
       if (k.hit != t.hit) {
         (t.ambiguous ? differ_flagged : differ) += 1;
         EXPECT_TRUE(t.ambiguous) << name << " case " << i << ": kernel hit " << k.hit << " at s = " << k.s
-                                 << ", twin hit " << t.hit << " at s = " << t.s;
+                                 << ", twin hit " << t.hit << " at s = " << t.s << "; " << describe(c);
         continue;
       }
       if (!t.hit || t.ambiguous) continue;

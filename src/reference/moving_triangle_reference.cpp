@@ -1,9 +1,10 @@
 // Reference earliest crossing of a straight path with a linearly moving triangle (PHYSICS.md §5),
 // double precision. The coplanarity volume f(s) is sampled at s = 0, 1/3, 2/3, 1 and turned into
 // monomial coefficients by Lagrange interpolation (exact for a cubic); its real roots come from
-// the closed form (trigonometric for three roots, Cardano for one, quadratic and linear forms when
-// the leading coefficients vanish, as uDeviceX does), each polished by Newton steps on the
-// directly evaluated f; the first root in (0, 1] whose point is inside the triangle is the crossing.
+// the closed form (trigonometric for three roots, Cardano for one, as uDeviceX does; quadratic
+// and linear forms when the leading coefficients vanish) for one root and the deflated quadratic
+// for the other two, each polished by Newton steps on the directly evaluated f; the first root in
+// (0, 1] whose point is inside the triangle is the crossing.
 #include "src/reference/moving_triangle_reference.hpp"
 #include <algorithm>
 #include <cmath>
@@ -15,32 +16,66 @@ namespace {
 using namespace vec;
 double len(const V3& a) { return std::sqrt(dot(a, a)); }
 
-// Real roots of c3 s^3 + c2 s^2 + c1 s + c0, unsorted.
+// Real roots of q2 s^2 + q1 s + q0 (stable form: no cancellation between -q1 and the root).
+void quadratic_roots(double q0, double q1, double q2, std::vector<double>& r) {
+  if (q2 == 0) {
+    if (q1 != 0) r.push_back(-q0 / q1);
+    return;
+  }
+  const double disc = q1 * q1 - 4 * q2 * q0;
+  if (disc < 0) return;
+  const double q = -0.5 * (q1 + std::copysign(std::sqrt(disc), q1));
+  r.push_back(q / q2);
+  if (q != 0) r.push_back(q0 / q);
+}
+
+// Real roots of c3 s^3 + c2 s^2 + c1 s + c0, unsorted. One real root from the closed form (the
+// largest of three from the trigonometric form, else Cardano's), polished by Newton steps on the
+// polynomial, then divided out and the quadratic left solved: the closed form alone loses a pair
+// of close roots when c3 is small (its discriminant R^2 - Q^3 cancels to noise), the quadratic
+// does not. The division runs from the constant term for a root larger than the geometric mean
+// of the roots, from the leading term otherwise (the stable direction for each).
 std::vector<double> cubic_roots(double c0, double c1, double c2, double c3) {
   std::vector<double> r;
   const double scale = std::fabs(c0) + std::fabs(c1) + std::fabs(c2) + std::fabs(c3);
   if (scale == 0) return r;
   if (std::fabs(c3) < 1e-12 * scale) {
-    if (std::fabs(c2) < 1e-12 * scale) {
-      if (c1 != 0) r.push_back(-c0 / c1);
-      return r;
-    }
-    const double disc = c1 * c1 - 4 * c2 * c0;
-    if (disc < 0) return r;
-    const double q = -0.5 * (c1 + std::copysign(std::sqrt(disc), c1));
-    r.push_back(q / c2);
-    if (q != 0) r.push_back(c0 / q);
+    quadratic_roots(c0, c1, std::fabs(c2) < 1e-12 * scale ? 0.0 : c2, r);
     return r;
   }
   const double A = c2 / c3, B = c1 / c3, C = c0 / c3;
   const double Q = (A * A - 3 * B) / 9, R = (2 * A * A * A - 9 * A * B + 27 * C) / 54;
+  double x;
   if (R * R < Q * Q * Q) {
     const double theta = std::acos(R / std::sqrt(Q * Q * Q));
-    for (int k = 0; k < 3; ++k) r.push_back(-2 * std::sqrt(Q) * std::cos((theta + 2 * M_PI * k) / 3) - A / 3);
+    x = -2 * std::sqrt(Q) * std::cos(theta / 3) - A / 3;
+    for (int k = 1; k < 3; ++k) {
+      const double y = -2 * std::sqrt(Q) * std::cos((theta + 2 * M_PI * k) / 3) - A / 3;
+      if (std::fabs(y) > std::fabs(x)) x = y;
+    }
   } else {
     const double a = -std::copysign(std::cbrt(std::fabs(R) + std::sqrt(R * R - Q * Q * Q)), R);
-    r.push_back(a + (a != 0 ? Q / a : 0) - A / 3);
+    x = a + (a != 0 ? Q / a : 0) - A / 3;
   }
+  for (int it = 0; it < 8; ++it) {
+    const double p = ((c3 * x + c2) * x + c1) * x + c0, dp = (3 * c3 * x + 2 * c2) * x + c1;
+    if (p == 0 || dp == 0) break;
+    const double next = x - p / dp;
+    if (next == x) break;
+    x = next;
+  }
+  r.push_back(x);
+  double b0, b1, b2;  // c3 s^3 + ... = (s - x)(b2 s^2 + b1 s + b0)
+  if (x != 0 && std::fabs(x) * std::fabs(x) * std::fabs(x) > std::fabs(C)) {
+    b0 = -c0 / x;
+    b1 = (b0 - c1) / x;
+    b2 = (b1 - c2) / x;
+  } else {
+    b2 = c3;
+    b1 = c2 + x * b2;
+    b0 = c1 + x * b1;
+  }
+  quadratic_roots(b0, b1, b2, r);
   return r;
 }
 
@@ -161,10 +196,10 @@ TriangleCrossing earliest_crossing_reference(const MovingTriangleCase& m, double
   // a tangency before the crossing, on the triangle: its pair of roots (real or complex, ~2
   // sqrt(2 |f| / |f''|) apart) may be a pair of crossings in the other arithmetic
   for (const auto& c : R.critical) {
-    if (c.s > out.s) continue;
     const double f_err = amb.rel_error * R.scale;
     if (!(std::fabs(c.f) < std::fabs(c.curvature) * amb.band * amb.band + f_err)) continue;
     const double half_gap = std::sqrt(2 * (std::fabs(c.f) + f_err) / std::fabs(c.curvature)) + amb.band;
+    if (c.s - half_gap > out.s) continue;
     const double wmin = std::min({c.w[0], c.w[1], c.w[2]});
     if (wmin >= -bary_tol - amb.band - amb.rel_error * c.cond_w - c.dw_ds * half_gap) out.ambiguous = true;
   }
