@@ -35,6 +35,10 @@
 
 namespace {
 using Exec = Kokkos::DefaultExecutionSpace;
+// The membrane-sized kernels run where the pipeline runs them: serially on a host, on the device
+// on a GPU (a Serial kernel cannot touch device memory).
+using Small = std::conditional_t<Kokkos::SpaceAccessibility<Kokkos::HostSpace, Exec::memory_space>::accessible,
+                                 Kokkos::Serial, Exec>;
 using namespace mpcflow;
 
 constexpr uint32_t kWarmSteps = 100;
@@ -104,7 +108,7 @@ template <class Real> struct CellInCapillary {
     membrane_id = View1<int, Exec>("bench::membrane_id", nv);
     vertex_offset = View1<int, Exec>("bench::vertex_offset", 2);
     Kokkos::deep_copy(Kokkos::subview(vertex_offset, 1), nv);
-    coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane_id, 1, coupling::box_of(grid), Real(0.5),
+    coupling::bin_triangles(Small(), m.bins, m.tri, m.x0, m.x1, membrane_id, 1, coupling::box_of(grid), Real(0.5),
                             coupling::BounceParams<Real>::defaults(Real(1)).push, false);
     mb = {m, coupling::BounceParams<Real>::defaults(Real(1)), coupling::HitBuffer<Real, Exec>(16 * int(m.tri.extent(0)))};
     vertex_v = Vec3View<Real, Exec>("bench::vertex_v", nv);
@@ -131,7 +135,7 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
   timed_loop(state, c.s.size(), [&] {
     coupling::stream_bounce_back_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, c.mb,
                                            solvent::grid_shift<Real>(1u, k++, Real(1)), c.grid, c.s.cells);
-    hits += coupling::apply_bounce_impulses(Kokkos::Serial(), c.mb.hits, c.mb.m.tri, c.vertex_v, Real(10)).hits;
+    hits += coupling::apply_bounce_impulses(Small(), c.mb.hits, c.mb.m.tri, c.vertex_v, Real(10)).hits;
   });
   state.counters["hits_per_step"] = double(hits) / double(state.iterations());
   // particles that take the bounce-back path (their free flight's box touches an occupied bin)
@@ -149,7 +153,7 @@ template <class Real> void BM_TriangleBins(benchmark::State& state) {
   CellInCapillary<Real> c;
   auto m = c.mb.m;
   timed_loop(state, c.s.size(), [&] {
-    coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, c.membrane_id, 1, coupling::box_of(c.grid), Real(0.5),
+    coupling::bin_triangles(Small(), m.bins, m.tri, m.x0, m.x1, c.membrane_id, 1, coupling::box_of(c.grid), Real(0.5),
                             c.mb.p.push, false);
   });
 }
@@ -223,11 +227,11 @@ template <class Real> void BM_VertexCollision(benchmark::State& state) {
 template <class Real> void BM_LeakCheck(benchmark::State& state) {
   CellInCapillary<Real> c;
   coupling::MeshInside<Real, Exec> inside;
-  coupling::build_mesh_inside(Kokkos::Serial(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
+  coupling::build_mesh_inside(Small(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
   View1<int, Exec> label("bench::label", c.s.size());
   coupling::label_particles(Exec(), c.s.x, label, inside);
   timed_loop(state, c.s.size(), [&] {
-    coupling::build_mesh_inside(Kokkos::Serial(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
+    coupling::build_mesh_inside(Small(), inside, c.mb.m.tri, c.mb.m.x1, c.membrane_id, c.vertex_offset, c.grid);
     benchmark::DoNotOptimize(coupling::check_leaks(Exec(), c.s.x, label, c.s.cells, c.shift, c.grid, inside, c.mb.m.bins, c.mb.p.push));
   });
 }

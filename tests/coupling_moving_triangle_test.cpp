@@ -2,9 +2,9 @@
 // against its twin (src/reference/moving_triangle_reference.cpp) case by case on random input,
 // general and near-degenerate, on Serial and the default backend, float and double.
 //
-// The kernel finds the root by bracketed Newton on its own expansion of the cubic in Real; the twin
-// by the closed form on a sampled expansion in double, polished on f itself: different operations,
-// so the values agree to first-order error bounds, not bitwise. An evaluation of f carries a
+// The kernel finds the root by bracketed Newton on its own expansion of the cubic in Real; the
+// twin by the closed form and deflation on a sampled expansion in double, polished on f itself:
+// different operations, so the values agree to first-order error bounds, not bitwise. An evaluation of f carries a
 // round-off of k eps S (S the size of f's terms, k ~ 20 operations per term: edge differences,
 // cross and dot products, Horner), which moves a simple root by k eps S / |f'(s)| = k eps cond_s and
 // the weights by k eps (cond_w + |dw/ds| cond_s); K = 64 (about 3x that count, eps of Real) bounds
@@ -268,7 +268,7 @@ std::string describe(const reference::MovingTriangleCase& c) {
   return out;
 }
 
-template <class Real> double max_abs_diff(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+double max_abs_diff(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::max({std::fabs(a[0] - b[0]), std::fabs(a[1] - b[1]), std::fabs(a[2] - b[2])});
 }
 
@@ -315,11 +315,11 @@ template <class Real, class Exec> void check_against_twin() {
       const double tol_w = kBound * eps * (r.cond_w + r.dw_ds * (r.cond_s + 1));
       const std::pair<const char*, std::pair<double, double>> checks[] = {
           {"s", {std::fabs(k.s - t.s), tol_s}},
-          {"w", {max_abs_diff<Real>(k.w, t.w), tol_w}},
-          {"n", {max_abs_diff<Real>(k.n, t.n), kBound * eps * E1 * E2 * (1 + 2 * (r.cond_s + 1))}},
+          {"w", {max_abs_diff(k.w, t.w), tol_w}},
+          {"n", {max_abs_diff(k.n, t.n), kBound * eps * E1 * E2 * (1 + 2 * (r.cond_s + 1))}},
           {"f0", {std::fabs(k.f0 - t.f0), kBound * eps * S}},
-          {"point", {max_abs_diff<Real>(k.point, t.point), dl * tol_s + kBound * eps * dl}},
-          {"wall displacement", {max_abs_diff<Real>(k.disp, t.wall_displacement), (tol_w + kBound * eps) * dsum}}};
+          {"point", {max_abs_diff(k.point, t.point), dl * tol_s + kBound * eps * dl}},
+          {"wall displacement", {max_abs_diff(k.disp, t.wall_displacement), (tol_w + kBound * eps) * dsum}}};
       for (const auto& [what, e] : checks) {
         EXPECT_LE(e.first, e.second) << name << " case " << i << ": " << what;
         if (e.first / e.second > worst) {

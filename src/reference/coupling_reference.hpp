@@ -28,8 +28,8 @@ struct BounceCount {
   int hits = 0, multi = 0, capped = 0;
   std::vector<char> ambiguous;  // per particle
 };
-// Streams every particle for h with the wall and the moving triangles (earliest crossing: the
-// cubic in time solved in closed form, as uDeviceX does, roots polished by Newton steps), no-slip
+// Streams every particle for h with the wall and the moving triangles (earliest crossing per
+// triangle from moving_triangle_reference: the cubic in time in closed form), no-slip
 // reflection u' = 2 u_w - u, impulse m (u - u') to the vertices' velocities by barycentric weight
 // in particle order; periodic wrap.
 template <class Real>
