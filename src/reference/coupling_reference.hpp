@@ -28,24 +28,14 @@ struct BounceCount {
   int hits = 0, multi = 0, capped = 0;
   std::vector<char> ambiguous;  // per particle
 };
-// Streams every particle for h with the wall and the moving triangles (earliest crossing: the
-// cubic in time solved in closed form, as uDeviceX does, roots polished by Newton steps), no-slip
+// Streams every particle for h with the wall and the moving triangles (earliest crossing per
+// triangle from moving_triangle_reference: the cubic in time in closed form), no-slip
 // reflection u' = 2 u_w - u, impulse m (u - u') to the vertices' velocities by barycentric weight
 // in particle order; periodic wrap.
 template <class Real>
 BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall, const BoxSpec<Real>& box,
                                   const SurfaceSpec& surface, std::vector<std::array<double, 3>>& vertex_v,
                                   const BounceSpec& spec);
-
-// The SRD collision (srd_collision_reference) with membrane vertices of mass vertex_mass as
-// further members: the vertices are sorted into the shifted cells (positions wrapped into the
-// box), the cell mean is mass-weighted over solvent, vertices and virtual particles, vertices are
-// rotated and rescaled like the solvent, the thermostat's Gamma shape is 3(n_all - 1)/2.
-template <class Real>
-void srd_collision_with_vertices_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
-                                           std::array<Real, 3> shift, const BoxSpec<Real>& box,
-                                           const WallSpec<Real>& wall, const CollisionSpec& spec,
-                                           Particles<Real>& vertices, double vertex_mass);
 
 // Label of each point for the surface at x1: the lowest membrane whose winding number (sum of
 // the triangles' solid angles, Van Oosterom & Strackee 1983, over 4 pi; triangles unwrapped to
