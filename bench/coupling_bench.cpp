@@ -35,10 +35,6 @@
 
 namespace {
 using Exec = Kokkos::DefaultExecutionSpace;
-// The membrane-sized kernels run where the pipeline runs them: serially on a host, on the device
-// on a GPU (a Serial kernel cannot touch device memory).
-using Small = std::conditional_t<Kokkos::SpaceAccessibility<Kokkos::HostSpace, Exec::memory_space>::accessible,
-                                 Kokkos::Serial, Exec>;
 using namespace mpcflow;
 using Small = SmallSpace<Exec>;  // as CoupledPipeline runs the membrane-sized kernels
 
