@@ -1,7 +1,9 @@
 // Reference bounce-back on moving triangles: every particle against every triangle. The
 // particle flies its chord r + s d over the rest of the step; vertex i moves linearly from x0
 // to x1; the earliest crossing with each triangle is moving_triangle_reference's (closed-form
-// cubic); the earliest over all triangles wins. Walls as in stream_reference.
+// cubic), which puts the particle back on the side f has just before that root; the earliest
+// over all triangles wins; a particle capped at max_hits rides with its last triangle's point for
+// the rest of the step. Walls as in stream_reference.
 #include <algorithm>
 #include <cmath>
 #include "src/reference/coupling_reference.hpp"
@@ -124,8 +126,9 @@ BounceCount bounce_back_reference(Particles<Real>& p, const WallSpec<Real>& wall
       t0 = Real(double(t0) + t_hit);
       ++out.hits;
       if (++n_hit == 2) ++out.multi;
-      if (n_hit == spec.max_hits) {
+      if (n_hit == spec.max_hits) {  // trapped: rides with the triangle's point for the rest of the step
         ++out.capped;
+        for (int c = 0; c < 3; ++c) r[c] = Real(double(r[c]) + (spec.h - double(t0)) * uw[c]);
         break;
       }
     }

@@ -189,7 +189,7 @@ TriangleCrossing earliest_crossing_reference(const MovingTriangleCase& m, double
     if (std::fabs(wmin + bary_tol) < amb.band + amb.rel_error * (r.cond_w + r.dw_ds * r.cond_s)) out.ambiguous = true;
     if (!(wmin >= -bary_tol)) continue;  // NaN weights (a degenerate triangle): no crossing
     out.hit = true;
-    out.f0 = side;
+    out.f0 = side != 0 ? side : R.c[0];
     out.s = r.s;
     out.w = r.w;
     out.n = r.n;
