@@ -196,6 +196,15 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   // a cup deeper than half its length; the folded-cap stomatocyte across the axis
   EXPECT_EQ(flow(moved(dimpled_bullet(9.0), 0, 1, -2)).flow_class, "stomatocyte");
   EXPECT_EQ(flow(moved(stomatocyte(), 90, 1, -2)).flow_class, "stomatocyte");
+  // that cup tilted by 45 degrees stays one: its cavity holds the centroid, so a line across its
+  // axis meets the membrane 4 times (an invagination in any orientation)
+  const FlowShape bowl = flow(moved(dimpled_bullet(9.0), 45, 1, -2));
+  EXPECT_FALSE(bowl.axisymmetric);
+  EXPECT_EQ(bowl.flow_class, "stomatocyte");
+  // the discocyte at 45 degrees: its z-line dimple is deep too, and it stays a discocyte
+  const FlowShape disc45 = flow(moved(discocyte(), 45, 1, -1));
+  EXPECT_GT(std::max(disc45.profile.dimple_front, disc45.profile.dimple_rear), 0.3 * disc45.lmax);
+  EXPECT_EQ(disc45.flow_class, "discocyte");
   // the discocyte coaxial and tilted by 30 degrees off the axis; the 2:1 prolate along z
   EXPECT_EQ(flow(moved(discocyte(), 0, 1, -2)).flow_class, "discocyte");
   EXPECT_EQ(flow(moved(discocyte(), 30, 1, -1)).flow_class, "discocyte");

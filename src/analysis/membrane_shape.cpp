@@ -200,9 +200,11 @@ MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
 
 namespace {
 // Flow classes (docs/physics.md §8), in order; l = lmax, the z extent.
-//   stomatocyte: >= 4 crossings along z, a dimple along z of at least l / 2 at either end (the
-//     paper's parachutes have ldmp / lmax < 0.5), or an invagination seen along a principal
-//     axis (max_crossings >= 4);
+//   stomatocyte: an invagination (>= 4 crossings along z or along a principal axis), or, for a
+//     cell axisymmetric about z, a dimple along z of at least l / 2 at either end (the paper's
+//     parachutes have ldmp / lmax < 0.5). The dimples along z describe a cell only when it is
+//     axisymmetric: the z line through a tilted disc or bowl meets its sheets far from either
+//     end (a disc tilted by 45 degrees has ldmp ~ l / 2), which says nothing of a cavity;
 //   parachute: axisymmetric about z, convex front (front dimple < 0.05 l), concave rear
 //     (ldmp >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
 //     coaxial discocyte ~0.3);
@@ -221,8 +223,8 @@ constexpr int kSectors = 8;
 std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, double prolate_cos) {
   const AxialProfile& p = f.profile;
   const double l = p.length;
-  if (p.crossings.size() >= 4 || std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l || rest.max_crossings >= 4)
-    return "stomatocyte";
+  const bool invaginated = p.crossings.size() >= 4 || rest.max_crossings >= 4;
+  if (invaginated || (f.axisymmetric && std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l)) return "stomatocyte";
   if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp >= kDimple * l && f.lmax >= kParachuteAspect * 2 * f.rmax)
     return "parachute";
   if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
