@@ -47,7 +47,9 @@ if(MPCFLOW_PYTHON3)
 endif()
 
 # Diagnostic, not a test: replays and classifies the leaks of a run traced with run.leak_trace.
-if(NOT MPCFLOW_SANITIZE)
+# Host only: it replays the kernel's crossing test in long double, which Kokkos' CUDA math
+# functions do not take (no long double on the device).
+if(NOT MPCFLOW_SANITIZE AND NOT Kokkos_ENABLE_CUDA)
   add_executable(mpcflow-leak-replay tools/leak_replay.cpp)
   target_link_libraries(mpcflow-leak-replay PRIVATE mpcflow_lib mpcflow_reference GTest::gtest)
 endif()
