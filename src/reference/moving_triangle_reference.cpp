@@ -175,10 +175,9 @@ TriangleCrossing earliest_crossing_reference(const MovingTriangleCase& m, double
     const double b = std::max(band_s(roots[k]), band_s(roots[k - 1]));
     if (roots[k].s - roots[k - 1].s < b && roots[k].s > -b && roots[k - 1].s < 1 + b) out.ambiguous = true;
   }
-  auto f = [&](double s) { return R.c[0] + s * (R.c[1] + s * (R.c[2] + s * R.c[3])); };
   double before = 0;  // the previous root in (0, s)
   for (const CoplanarRoot& r : roots) {
-    const double side = before > 0 ? f(0.5 * (before + r.s)) : R.c[0];
+    const double side = before > 0 ? volume_at(m, 0.5 * (before + r.s)) : R.c[0];
     if (r.s > 0) before = r.s;
     // a crossing right at the start or the end of the segment (a root just below 0 is the
     // triangle the particle was pushed off: it moves away, no tie)
