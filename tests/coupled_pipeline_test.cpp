@@ -68,6 +68,25 @@ TEST(CoupledPipeline, ConservesTotalMomentum) {
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(p1[d], p0[d], 1e-9) << "component " << d;
 }
 
+// Gravity g along z, no wall, no thermostat: every internal exchange still cancels, so the total
+// momentum gains exactly the external impulse over t = n h, M g t with M the solvent's mass, plus
+// the vertices' 10 x 42 with membrane.gravity (theory; the same round-off bound as above, scaled
+// to the ~200 gained). Tells the two keys apart: the vertices' share is 31.5, 1e11 times that.
+TEST(CoupledPipeline, GravityOnVerticesAddsTheirImpulse) {
+  for (const bool on : {false, true}) {
+    const Scene s = load_scene("", {"solvent.gravity=0.01", std::string("membrane.gravity=") + (on ? "true" : "false")}, kBulk);
+    auto p = bulk_pipeline(s);
+    const auto p0 = p.sample().momentum;
+    const int steps = 300;
+    for (uint32_t step = 0; step < uint32_t(steps); ++step) p.advance(step);
+    const auto p1 = p.sample().momentum;
+    const double mass = double(s.n_particles()) + (on ? s.membrane.mass * 42 : 0.0);
+    const double gain = mass * 0.01 * steps * s.solvent.dt;
+    EXPECT_NEAR(p1[2] - p0[2], gain, 1e-9 * gain) << "membrane.gravity " << on;
+    for (int d = 0; d < 2; ++d) EXPECT_NEAR(p1[d], p0[d], 1e-9) << "component " << d;
+  }
+}
+
 // Same seed -> same trajectory on Serial and OpenMP (this binary runs at 1 and 2 threads).
 class CoupledDeterminism : public ::testing::TestWithParam<std::string> {};
 TEST_P(CoupledDeterminism, SerialEqualsOpenMP) {

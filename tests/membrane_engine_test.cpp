@@ -113,6 +113,37 @@ TEST(MembraneIntegratorSubstep, MatchesReference) {
   EXPECT_LT(test::max_rel_diff(test::to_host(s.v), v), 1e-9);
 }
 
+// membrane.gravity: the body force m g z^ on every vertex. Three substeps against the reference
+// (which adds it on its own), then the centre of mass: the internal terms sum to zero (each is
+// invariant under translation), so over n substeps of dt its velocity gains exactly g n dt;
+// 1e-10 of that gain bounds the round-off of summing 162 forces of |f| ~ 10..100 over 60
+// substeps (~1e-13 each).
+TEST(MembraneBodyForce, MatchesReferenceAndAcceleratesTheCentreOfMass) {
+  Soft p;
+  p.model.gamma = 0;
+  p.model.body_force = 0.05;
+  auto s = MembraneState<double>::from_mesh(p.mesh, p.v0);
+  MembraneDynamics<double> dyn(p.model, s);
+  dyn.compute_forces(s);
+  auto com_vz = [&]() {
+    double vz = 0;
+    for (const auto& v : test::to_host(s.v)) vz += v[2];
+    return vz / s.n_vertices();
+  };
+  const double vz0 = com_vz();
+  auto rm = test::to_ref(p.mesh);
+  std::vector<Vec> v(s.n_vertices(), {0, 0, 0});
+  reference::RefModel rp = p.ref();
+  rp.body_force = p.model.mass * p.model.body_force;
+  dyn.integrator().run(s, dyn.forces(), 3, true);
+  reference::membrane_substeps_reference(rm, v, rp, p.model.dt, p.model.mass, 3);
+  EXPECT_LT(test::max_rel_diff(test::to_host(s.x), rm.x), 1e-12);
+  EXPECT_LT(test::max_rel_diff(test::to_host(s.v), v), 1e-9);
+  dyn.integrator().run(s, dyn.forces(), 57, true);
+  const double gain = p.model.body_force * 60 * p.model.dt;
+  EXPECT_NEAR(com_vz() - vz0, gain, 1e-10 * gain);
+}
+
 // The staged step: x0 is the position at the start of the step, the open substeps leave the
 // positions final, the flip sweep comes between, and finish_step's forces are exactly those a
 // fresh evaluation gives for the new bonds (bitwise: same kernel, same order).

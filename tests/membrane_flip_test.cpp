@@ -148,8 +148,9 @@ TEST(MembraneFlip, NonPositiveSigmaIsRejected) {
     EXPECT_EQ(c.accepted, reference::bond_flip_reference(rm, rp)) << "sweep " << sweep;
     ASSERT_EQ(s.to_mesh().triangles, rm.tri) << "sweep " << sweep;
     const auto sigma1 = reference::vertex_sigma_reference(rm);
-    for (size_t i = 0; i < sigma1.size(); ++i)
-      if (!(sigma1[i] > 0)) EXPECT_FALSE(sigma0[i] > 0) << "vertex " << i << " sweep " << sweep;
+    for (size_t i = 0; i < sigma1.size(); ++i) {
+      if (!(sigma1[i] > 0)) { EXPECT_FALSE(sigma0[i] > 0) << "vertex " << i << " sweep " << sweep; }
+    }
     sigma_rejections += c.rejected_sigma;
     accepted += c.accepted;
   }

@@ -27,7 +27,8 @@ const std::vector<std::string> keys = {
     "membrane.network_step", "membrane.k_tether", "membrane.l_min", "membrane.l_c1", "membrane.l_c0", "membrane.l_max",
     "membrane.kT", "membrane.mass", "membrane.friction", "membrane.dt", "membrane.substeps", "membrane.flip_every",
     "membrane.min_degree", "membrane.max_degree", "membrane.max_step", "membrane.snapshot_every", "membrane.initial_mesh",
-    "membrane.count", "membrane.relax_steps", "membrane.tilt", "solvent.vm_tau_over_rcap"};
+    "membrane.count", "membrane.relax_steps", "membrane.tilt", "membrane.gravity",
+    "solvent.vm_tau_over_rcap"};
 // Values at and past the bounds of every key, non-finite, of the wrong type, huge and tiny.
 const std::vector<std::string> values = {
     "0", "-1", "1", "2", "3", "6", "7", "9", "12", "16", "100", "1000", "10000", "20000", "1000000", "0.5", "0.3", "0.29",

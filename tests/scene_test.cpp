@@ -213,6 +213,14 @@ TEST(Scene, PreRelaxationIsTheStandaloneDynamicsBeforeTheCoupledRun) {
   for (size_t i = 0; i < placed.x.size(); ++i)
     for (int d = 0; d < 3; ++d) ASSERT_EQ(all[first + 6 * i + 2 * d], placed.x[i][d]) << "vertex " << i;
 }
+TEST(Scene, MembraneGravityOnlyInACoupledScene) {
+  try {
+    load_scene("", {"membrane.gravity=true"}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");
+    FAIL() << "membrane.gravity accepted in a standalone scene";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("membrane.gravity' = true"), std::string::npos) << e.what();
+  }
+}
 TEST(Scene, RelaxStepsOnlyInACoupledScene) {
   try {
     load_scene("", {"membrane.relax_steps=100"}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");

@@ -14,7 +14,8 @@
 //             B_i = kappa |L_i|^2 / (2 sigma_i^2) (bending_force.hpp); tether attraction and the
 //             bond-length check (ring), repulsion (list; other membranes' from f_ext,
 //             cross_membrane_force.hpp), springs, the vertex wall
-//             (kernels/coupling/vertex_wall.hpp): a partial force and energy. A team
+//             (kernels/coupling/vertex_wall.hpp), the body force m g z^ (membrane.gravity; no
+//             energy, z being periodic): a partial force and energy. A team
 //             max-reduction of the displacements since the list was built (which is the pass's
 //             barrier) says whether the list still holds; if not, the list is rebuilt and the
 //             pass repeated (every few substeps).
@@ -47,7 +48,9 @@
 #include "kernels/membrane/tether_force.hpp"
 
 namespace mpcflow::membrane {
-enum TermBit : unsigned { kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8, kWallBit = 16 };
+enum TermBit : unsigned {
+  kTetherBit = 1, kBendingBit = 2, kAreaVolumeBit = 4, kSpringsBit = 8, kWallBit = 16, kBodyForceBit = 32
+};
 constexpr int kTriData = 35;   // per triangle: see the slots below
 constexpr int kMaxList = 64;   // list entries per vertex: more cannot fit within l_c1 + skin
                                // at mutual distances > l_min (a packing bound)
@@ -65,6 +68,7 @@ template <class Real> struct CellForceParams {
   unsigned terms;
   coupling::VertexWall<Real> wall;
   bool cross = false;  // add the other membranes' repulsion f_ext, e_ext (cross_membrane_force.hpp)
+  Real body_force = 0;  // m g along z on every vertex (kBodyForceBit); no energy: z is periodic
 };
 
 template <class Real, class Space> struct CellForceScratch {
@@ -222,6 +226,7 @@ template <class Real, class Space> struct CellForces {
     }
     if (p.terms & kSpringsBit) spring_gather(springs, x, i, p.k_el, fi, ei);
     if ((p.terms & kWallBit) && !p.wall.apply(xi, fi, ei)) why = int(Instability::beyond_wall);
+    if (p.terms & kBodyForceBit) fi.z += p.body_force;
     store3(s.f_vertex, i, fi);
     s.e_vertex(i) = ei;
     if (report_bad) report(m, i, why);

@@ -81,6 +81,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     model_.kBT = s.solvent.kT;
     model_.box_z = s.box.lz;
     model_.wall = membrane_wall(wall);  // the vertex-wall repulsion (docs/physics.md §7)
+    model_.body_force = section_.gravity ? s.solvent.gravity : 0;  // membrane.gravity (docs/physics.md §7)
     ms_ = MembraneState<Real, Small>::from_mesh(mesh, std::vector<double>(mesh.n_membranes(), section_.volume), s.box.lz);
     network_pending_ = model_.spring_network && section_.network_step > 0;
     if (network_pending_) model_.spring_network = false;

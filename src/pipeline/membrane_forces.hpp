@@ -33,7 +33,8 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
   void set_model(const MembraneModel& model) { m_ = model; }
   unsigned all_terms() const {
     return membrane::kTetherBit | membrane::kBendingBit | membrane::kAreaVolumeBit |
-           (m_.spring_network ? membrane::kSpringsBit : 0u) | (m_.wall.kind != 0 ? membrane::kWallBit : 0u);
+           (m_.spring_network ? membrane::kSpringsBit : 0u) | (m_.wall.kind != 0 ? membrane::kWallBit : 0u) |
+           (m_.body_force != 0 ? membrane::kBodyForceBit : 0u);
   }
 
   membrane::CellForces<Real, Space> functor(const MembraneState<Real, Space>& s, unsigned terms,
@@ -44,7 +45,7 @@ template <class Real, class Space = ExecSpace> class MembraneForces {
     c.volume = s.volume; c.volume0 = s.volume0;
     c.topo = s.topo; c.springs = s.springs; c.s = scratch_;
     c.p = {m_.tether<Real>(), Real(m_.kappa), Real(m_.k_S), Real(m_.S0), Real(m_.k_V), Real(m_.k_el),
-           Real(m_.list_skin * m_.bond_length), terms, m_.vertex_wall<Real>(), cross(s)};
+           Real(m_.list_skin * m_.bond_length), terms, m_.vertex_wall<Real>(), cross(s), Real(m_.mass * m_.body_force)};
     return c;
   }
   // Several membranes: their mutual repulsion at the current positions into f_ext, e_ext, which

@@ -40,6 +40,9 @@ struct MembraneModel {
     double R = 0, cx = 0, cy = 0, y_lo = 0, y_hi = 0;
     double range = 0.5, strength = 1;  // r_w = a/2, eps = kBT
   } wall;
+  // Body force per vertex mass along z (membrane.gravity: the solvent's gravity also on the
+  // vertices; 0 by default, as a pressure gradient pushes the fluid and not the membrane).
+  double body_force = 0;
   uint64_t seed = 1;
   // The paper's mean bond length for S0: an equilateral triangle of area S0.
   static double bond_length_for_area(double s0) { return std::sqrt(4.0 * s0 / std::sqrt(3.0)); }
@@ -80,16 +83,17 @@ struct MembraneInstabilityError : std::runtime_error {
 // The force terms, as bits of a mask (membrane::TermBit).
 enum class MembraneTerm : unsigned {
   tether = membrane::kTetherBit, bending = membrane::kBendingBit, area_volume = membrane::kAreaVolumeBit,
-  springs = membrane::kSpringsBit, wall = membrane::kWallBit
+  springs = membrane::kSpringsBit, wall = membrane::kWallBit, body_force = membrane::kBodyForceBit
 };
 constexpr MembraneTerm kMembraneTerms[] = {MembraneTerm::tether, MembraneTerm::bending, MembraneTerm::area_volume,
-                                           MembraneTerm::springs, MembraneTerm::wall};
+                                           MembraneTerm::springs, MembraneTerm::wall, MembraneTerm::body_force};
 inline const char* term_name(MembraneTerm t) {
   switch (t) {
     case MembraneTerm::tether: return "tether/excluded volume";
     case MembraneTerm::bending: return "bending";
     case MembraneTerm::area_volume: return "area/volume constraint";
     case MembraneTerm::wall: return "vertex wall";
+    case MembraneTerm::body_force: return "body force";
     default: return "spring network";
   }
 }

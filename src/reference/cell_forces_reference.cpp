@@ -1,7 +1,7 @@
 // Reference of the membrane force pass (kernels/membrane/cell_forces.hpp): the sum of the term
 // references (tether and intra-membrane excluded volume, bending, area/volume, springs), the
 // repulsion between membranes (held as an external force by the kernel, here at the same
-// positions) and the vertex wall, each written from docs/physics.md on its own.
+// positions), the vertex wall and the body force, each written from docs/physics.md on its own.
 #include <cstddef>
 #include <vector>
 #include "src/reference/coupling_reference.hpp"
@@ -24,6 +24,7 @@ RefForces cell_forces_reference(const RefMesh& m, const RefModel& p) {
     for (size_t i = 0; i < m.x.size(); ++i)
       for (int c = 0; c < 3; ++c) out.force[i][c] += t.force[i][c];
   }
+  for (auto& f : out.force) f[2] += p.body_force;
   return out;
 }
 }  // namespace mpcflow::reference

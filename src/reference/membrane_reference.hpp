@@ -70,7 +70,8 @@ std::vector<std::vector<int>> neighbour_list_reference(const RefMesh& m, double 
 // sigma_i = (1/4) sum_j w_ij r_ij^2 of every vertex (the Gompper–Kroll vertex area).
 std::vector<double> vertex_sigma_reference(const RefMesh& m);
 // The membrane force pass: the tether, bending and area/volume references, the springs if
-// given, the repulsion between membranes if cross, the vertex wall if wall.kind is not none.
+// given, the repulsion between membranes if cross, the vertex wall if wall.kind is not none, the
+// body force.
 struct RefModel {
   RefTether tether;
   double kappa, k_S, S0, k_V, k_el;
@@ -80,6 +81,7 @@ struct RefModel {
   double box_z = 0;
   WallSpec<double> wall{};
   double wall_range = 0.5, wall_strength = 1;
+  double body_force = 0;  // m g along z on every vertex, no energy
 };
 RefForces cell_forces_reference(const RefMesh& m, const RefModel& p);
 // n closed velocity Verlet substeps (gamma = 0): v += (dt/2m) f(x); x += dt v; v += (dt/2m) f(x),

@@ -43,6 +43,7 @@ nlohmann::json flow_drive_json(const Scene& s) {
                       {"mach_centre", d.mach}};
   if (std::isfinite(d.transit_steps)) j["transit_steps"] = d.transit_steps;
   if (s.solvent.vm_tau_over_rcap) j["vm_tau_over_Rcap_input"] = *s.solvent.vm_tau_over_rcap;
+  if (s.coupled()) j["on_vertices"] = s.membrane.gravity;  // membrane.gravity
   return j;
 }
 }  // namespace mpcflow

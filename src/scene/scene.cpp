@@ -221,6 +221,9 @@ Scene parse_scene(const toml::table& table) {
   else if (s.membrane.enabled && s.membrane.tilt != 0)
     throw SceneError("scene key 'membrane.tilt' = " + num(s.membrane.tilt) +
                      ": a standalone membrane is not placed in a capillary; allowed: 0 (tilt is for a membrane in a [solvent])");
+  else if (s.membrane.enabled && s.membrane.gravity)
+    throw SceneError("scene key 'membrane.gravity' = true: a standalone membrane has no solvent.gravity to feel; allowed: "
+                     "false (gravity on the vertices is for a membrane in a [solvent])");
   in.reject_unknown_keys();
   if (s.solvent_enabled && (s.n_particles() < 2 || s.n_particles() >= (int64_t(1) << 31))) {
     throw SceneError("scene: " + std::to_string(s.n_particles()) + " solvent particles (solvent.density x fluid volume); allowed is 2 to 2^31 - 1");
