@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/flow_drive.hpp"
 #include "src/pipeline/membrane_relax.hpp"
@@ -213,19 +214,17 @@ TEST(Scene, PreRelaxationIsTheStandaloneDynamicsBeforeTheCoupledRun) {
   for (size_t i = 0; i < placed.x.size(); ++i)
     for (int d = 0; d < 3; ++d) ASSERT_EQ(all[first + 6 * i + 2 * d], placed.x[i][d]) << "vertex " << i;
 }
-TEST(Scene, MembraneGravityOnlyInACoupledScene) {
-  try {
-    load_scene("", {"membrane.gravity=true"}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");
-    FAIL() << "membrane.gravity accepted in a standalone scene";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("membrane.gravity' = true"), std::string::npos) << e.what();
-  }
-}
-TEST(Scene, RelaxStepsOnlyInACoupledScene) {
-  try {
-    load_scene("", {"membrane.relax_steps=100"}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");
-    FAIL() << "relax_steps accepted in a standalone scene";
-  } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("membrane.relax_steps' = 100"), std::string::npos) << e.what();
+// Keys of a membrane in the solvent, refused in a standalone membrane scene with the key named.
+TEST(Scene, CoupledMembraneKeysOnlyInACoupledScene) {
+  const std::pair<const char*, const char*> cases[] = {{"membrane.relax_steps=100", "membrane.relax_steps' = 100"},
+                                                       {"membrane.tilt=10", "membrane.tilt' = 10"},
+                                                       {"membrane.gravity=true", "membrane.gravity' = true"}};
+  for (const auto& [set, named] : cases) {
+    try {
+      load_scene("", {set}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");
+      ADD_FAILURE() << set << " accepted in a standalone scene";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
   }
 }
