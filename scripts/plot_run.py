@@ -4,14 +4,18 @@ Poiseuille profile, and the density profile), DIR/timeseries.png (temperature an
 and where the run has them DIR/membrane.png (shape descriptors and velocities over time, from
 membrane_timeseries.csv or, for a coupled run, coupled_timeseries.csv), DIR/flow_field.png (the
 flow in the vesicle's frame as a map, from flow_field.csv) and DIR/flow_profiles.png (the paper's
-Fig. 5: v_z along the capillary for each distance r from the axis).
+Fig. 5: v_z along the capillary for each distance r from the axis) and DIR/membrane_slices.png (the
+last membrane snapshot cut through its centroid in the x-z and y-z planes, as the paper's sliced
+snapshots).
 
     scripts/plot_run.py runs/default
 """
 import csv
 import json
 import os
+import re
 import sys
+import tomllib
 
 import numpy as np
 
@@ -107,6 +111,71 @@ def plot_flow_profiles(run_dir, summary):
     fig.savefig(os.path.join(run_dir, "flow_profiles.png"), dpi=120)
 
 
+def read_vtp(path):
+    """Vertices, triangles and membrane ids of a membrane_*.vtp written by mpcflow (ASCII arrays)."""
+    text = open(path).read()
+
+    def array(name):
+        m = re.search(r'<DataArray[^>]*Name="%s"[^>]*>(.*?)</DataArray>' % name, text, re.S)
+        return np.array(m.group(1).split(), float) if m else None
+
+    pts = re.search(r"<Points><DataArray[^>]*>(.*?)</DataArray>", text, re.S).group(1)
+    x = np.array(pts.split(), float).reshape(-1, 3)
+    tri = array("connectivity").astype(int).reshape(-1, 3)
+    ids = array("membrane_id")
+    return x, tri, (ids.astype(int) if ids is not None else np.zeros(len(x), int))
+
+
+def plane_cut(x, tri, normal, offset):
+    """Segments where the triangles cross the plane normal . r = offset (the paper's sliced snapshots)."""
+    side = x @ normal - offset
+    segs = []
+    for t in tri:
+        s = side[t]
+        if s.min() > 0 or s.max() < 0:
+            continue
+        pts = [x[t[a]] + (x[t[b]] - x[t[a]]) * s[a] / (s[a] - s[b])
+               for a, b in ((0, 1), (1, 2), (2, 0)) if (s[a] > 0) != (s[b] > 0)]
+        if len(pts) == 2:
+            segs.append(pts)
+    return np.array(segs).reshape(-1, 2, 3)
+
+
+def plot_membrane_slices(run_dir, summary):
+    """The last snapshot cut by the two planes through membrane 0's centroid that hold the axis
+    (x-z and y-z), with the capillary wall: DIR/membrane_slices.png."""
+    snaps = sorted(f for f in os.listdir(run_dir) if re.fullmatch(r"membrane_\d+\.vtp", f))
+    if not snaps:
+        return
+    x, tri, ids = read_vtp(os.path.join(run_dir, snaps[-1]))
+    keep = ids == 0
+    tri = tri[keep[tri].all(axis=1)]
+    c = x[keep].mean(axis=0)
+    scene_path = os.path.join(run_dir, "scene.toml")
+    scene = tomllib.load(open(scene_path, "rb")) if os.path.exists(scene_path) else {}
+    box, wall = scene.get("box", {}), scene.get("wall", {})
+    axis = (box.get("lx", 0) / 2, box.get("ly", 0) / 2)  # the capillary's axis is the box's centre line
+    rcap = wall.get("radius") if wall.get("type") == "cylinder" else None
+    fig, ax = plt.subplots(1, 2, figsize=(7, 4.2), sharey=True)
+    for a, (d, name) in zip(ax, ((1, "x"), (0, "y"))):
+        normal = np.eye(3)[d]
+        across = 1 - d  # the in-plane direction across the axis
+        for seg in plane_cut(x, tri, normal, c[d]):
+            a.plot(seg[:, across] - c[across], seg[:, 2] - c[2], "k-", lw=1)
+        if rcap:
+            for w in (-rcap, rcap):
+                a.axvline(axis[across] + w - c[across], color="0.6", lw=1)
+        a.set_aspect("equal")
+        a.set_xlabel(f"{name} - {name}$_c$")
+        a.set_title(f"cut through the centroid, {name}-z plane", fontsize=9)
+    ax[0].set_ylabel("$z - z_c$ (flow upward)" if summary.get("flow_drive", {}).get("gravity", 0) >= 0 else "$z - z_c$")
+    m = summary.get("membrane", summary.get("membranes", [{}])[0] if summary.get("membranes") else {})
+    cls = m.get("shape_class", "")
+    fig.suptitle(f"{summary['scene']}: {snaps[-1]}" + (f", class {cls}" if cls else ""), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "membrane_slices.png"), dpi=120)
+
+
 def main(run_dir):
     summary = json.load(open(os.path.join(run_dir, "summary.json")))
     ts = read_csv(os.path.join(run_dir, "timeseries.csv"))
@@ -149,6 +218,7 @@ def main(run_dir):
     if os.path.exists(os.path.join(run_dir, "flow_field.csv")):
         plot_flow_field(run_dir, summary["scene"])
         plot_flow_profiles(run_dir, summary)
+    plot_membrane_slices(run_dir, summary)
     return 0
 
 

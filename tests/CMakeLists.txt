@@ -44,6 +44,9 @@ find_program(MPCFLOW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(MPCFLOW_PYTHON3)
   add_test(NAME bending-spectrum COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bending_spectrum_test.py)
   set_tests_properties(bending-spectrum PROPERTIES TIMEOUT 300)
+  # the membrane slices of scripts/plot_run.py (plane cuts, the .vtp reader); python3-matplotlib
+  add_test(NAME plot-run COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py)
+  set_tests_properties(plot-run PROPERTIES TIMEOUT 120)
 endif()
 
 # Diagnostic, not a test: replays and classifies the leaks of a run traced with run.leak_trace.
