@@ -193,11 +193,21 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   const FlowShape off = flow(moved(dimpled_bullet(3.5), 0, 1, -2 + 2.4));
   EXPECT_NEAR(off.offset, 2.4, 0.05);
   EXPECT_EQ(off.flow_class, "slipper");
-  // a cup deeper than half its length; the folded-cap stomatocyte across the axis
+  // a bell of the paper's parachute depths (ldmp / lmax 0.44 here, below 0.5): a parachute, though
+  // a line across it through its centroid meets 4 sheets; tilted by 20 degrees a slipper
+  const FlowShape bell = flow(moved(dimpled_bullet(6.0), 0, 1, -2, 30));
+  EXPECT_NEAR(bell.ldmp / bell.lmax, 0.435, 0.01);
+  EXPECT_GE(analyse_membrane(moved(dimpled_bullet(6.0), 0, 1, -2, 30), 0).max_crossings, 4);
+  EXPECT_EQ(bell.flow_class, "parachute");
+  EXPECT_EQ(flow(moved(dimpled_bullet(6.0), 20, 1, -2)).flow_class, "slipper");
+  // a cup deeper than half its length (0.56 and 0.84), coaxial or tilted by 20 degrees; the
+  // folded-cap stomatocyte across the axis
+  EXPECT_EQ(flow(moved(dimpled_bullet(7.0), 0, 1, -2)).flow_class, "stomatocyte");
+  EXPECT_EQ(flow(moved(dimpled_bullet(7.0), 20, 1, -2)).flow_class, "stomatocyte");
   EXPECT_EQ(flow(moved(dimpled_bullet(9.0), 0, 1, -2)).flow_class, "stomatocyte");
   EXPECT_EQ(flow(moved(stomatocyte(), 90, 1, -2)).flow_class, "stomatocyte");
-  // that cup tilted by 45 degrees stays one: its cavity holds the centroid, so a line across its
-  // axis meets the membrane 4 times (an invagination in any orientation)
+  // that cup tilted by 45 degrees stays one: a line across its axis meets the membrane 4 times,
+  // and along its own axis the dimple is 0.84 of its length
   const FlowShape bowl = flow(moved(dimpled_bullet(9.0), 45, 1, -2));
   EXPECT_FALSE(bowl.axisymmetric);
   EXPECT_EQ(bowl.flow_class, "stomatocyte");

@@ -200,11 +200,15 @@ MembraneShape analyse_membrane(const MembraneMesh& mesh, int membrane) {
 
 namespace {
 // Flow classes (docs/physics.md §8), in order; l = lmax, the z extent.
-//   stomatocyte: an invagination (>= 4 crossings along z or along a principal axis), or, for a
-//     cell axisymmetric about z, a dimple along z of at least l / 2 at either end (the paper's
-//     parachutes have ldmp / lmax < 0.5). The dimples along z describe a cell only when it is
+//   stomatocyte: a cup deeper than half its length (the paper's parachutes have
+//     ldmp / lmax < 0.5): for a cell axisymmetric about z a dimple along z of at least l / 2 at
+//     either end; for any other cell an invagination (>= 4 crossings of a principal axis line)
+//     whose dimple along the cell's own symmetry axis is at least half its length there; or
+//     >= 4 crossings of the z line. The dimples along z describe a cell only when it is
 //     axisymmetric: the z line through a tilted disc or bowl meets its sheets far from either
-//     end (a disc tilted by 45 degrees has ldmp ~ l / 2), which says nothing of a cavity;
+//     end (a disc tilted by 45 degrees has ldmp ~ l / 2), which says nothing of a cavity. The
+//     crossings alone do not make a stomatocyte: a line across a bell through its centroid meets
+//     4 sheets once the dimple exceeds ~0.4 of its length, parachutes included;
 //   parachute: axisymmetric about z, convex front (front dimple < 0.05 l), concave rear
 //     (ldmp >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
 //     coaxial discocyte ~0.3);
@@ -223,8 +227,13 @@ constexpr int kSectors = 8;
 std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, double prolate_cos) {
   const AxialProfile& p = f.profile;
   const double l = p.length;
-  const bool invaginated = p.crossings.size() >= 4 || rest.max_crossings >= 4;
-  if (invaginated || (f.axisymmetric && std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l)) return "stomatocyte";
+  // A cup deeper than half its length, measured along z for a cell axisymmetric about z and
+  // along the cell's own symmetry axis otherwise; any cell the z line pierces 4 times.
+  const AxialProfile& own = rest.profile;
+  const bool deep = f.axisymmetric ? std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l
+                                   : rest.max_crossings >= 4 &&
+                                         std::max(own.dimple_front, own.dimple_rear) >= kDeepDimple * own.length;
+  if (p.crossings.size() >= 4 || deep) return "stomatocyte";
   if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp >= kDimple * l && f.lmax >= kParachuteAspect * 2 * f.rmax)
     return "parachute";
   if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
