@@ -10,6 +10,10 @@
 // its [membrane] section, through the same program path (the ratio the target is on).
 // StreamCount/rbc_capillary is the plain fused stream on the same state, the baseline of
 // BounceBack (the stream with the bounce-back, fused with the count, plus the impulse fold);
+// both start every call from the run's solvent state (untimed copy): streamed on and on against
+// the one recorded membrane step, the particles piled up against it (hits per step rose from
+// ~80 to ~960 over 1000 calls, and more calls at more threads made the 2-thread time look
+// unscaled);
 // Collision/rbc_capillary that of VertexCollision (the vertices' cell list and the collision
 // with them). LeakCheck, FlipVeto, VertexWall: the other coupling kernels, per solvent
 // particle-step as well, to show their share of a step. MovingTriangle: the crossing test alone,
@@ -112,6 +116,17 @@ template <class Real> struct CellInCapillary {
     topo.triangles = m.tri;
     membrane::rebuild_topology(Exec(), topo, nv);
     solvent::build_cell_list(Exec(), s.x, shift, grid, s.cells);
+    x_start = Vec3View<Real, Exec>("bench::x_start", s.size());
+    v_start = Vec3View<Real, Exec>("bench::v_start", s.size());
+    Kokkos::deep_copy(x_start, s.x);
+    Kokkos::deep_copy(v_start, s.v);
+  }
+  // The solvent as the real run left it: the streaming benchmarks start every call from it, as
+  // the membrane's motion x0 -> x1 is that of the step after it.
+  Vec3View<Real, Exec> x_start, v_start;
+  void restore() {
+    Kokkos::deep_copy(s.x, x_start);
+    Kokkos::deep_copy(s.v, v_start);
   }
 };
 
@@ -120,7 +135,7 @@ using bench::timed_loop;
 template <class Real> void BM_StreamCount(benchmark::State& state) {
   CellInCapillary<Real> c;
   uint32_t k = 0;
-  timed_loop(state, c.s.size(), [&] {
+  timed_loop(state, c.s.size(), [&] { c.restore(); }, [&] {
     solvent::stream_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, solvent::grid_shift<Real>(1u, k++, Real(1)),
                               c.grid, c.s.cells);
   });
@@ -129,7 +144,7 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
   CellInCapillary<Real> c;
   uint32_t k = 0;
   int hits = 0;
-  timed_loop(state, c.s.size(), [&] {
+  timed_loop(state, c.s.size(), [&] { c.restore(); }, [&] {
     coupling::stream_bounce_back_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, c.mb,
                                            solvent::grid_shift<Real>(1u, k++, Real(1)), c.grid, c.s.cells);
     hits += coupling::apply_bounce_impulses(Small(), c.mb.hits, c.mb.m.tri, c.vertex_v, Real(10)).hits;
