@@ -14,7 +14,8 @@ script continues an unfinished run (`mpcflow run --resume`) and skips a finished
 is safe (mpcflow writes its checkpoint and exits 5). Run length: the scene file's warm-up and
 sampled steps (3 and 6 transit times Rcap / vm), or --transits W S transit times for every run.
 Exit status: 0 all criteria met, 1 a criterion failed, 2 a run is missing, unfinished or its
-summary.json lacks a key the checks need (named), 3 a run failed.
+summary.json lacks a key the checks need (named), 3 a run failed. Each finished run also gets
+OUT/NAME/membrane_slices.png (scripts/plot_run.py: its last shape cut through the centroid).
 """
 import argparse
 import json
@@ -28,6 +29,8 @@ import sys
 import tempfile
 import time
 import tomllib
+
+import plot_run  # scripts/plot_run.py: the sliced snapshot of each finished run
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -81,6 +84,7 @@ def plan(args):
             continue
         path = os.path.join(ROOT, "configs", scene_file)
         sc = scene_of(scene_file)
+        base = name  # the acceptance case; the run's name carries the tilt
         if args.tilt:
             name = f"{name}-tilt{args.tilt:g}"
         sets = [f"run.name=\"{name}\"", f"membrane.tilt={args.tilt}"]
@@ -94,7 +98,7 @@ def plan(args):
             warm = int(round(w * transit / 1000.0)) * 1000
             steps = max(block, int(round(s * transit / block)) * block)
             sets += [f"run.warmup={warm}", f"run.steps={steps}"]
-        out.append(dict(name=name, path=path, sets=sets, total=warm + steps, warmup=warm, steps=steps,
+        out.append(dict(name=name, base=base, path=path, sets=sets, total=warm + steps, warmup=warm, steps=steps,
                         relax=sc["membrane"].get("relax_steps", 0), transit=transit, vmt=vmt, mach=mach,
                         classes=classes, model=sc["membrane"]["model"], dir=os.path.join(args.out, name)))
     return out
@@ -208,7 +212,9 @@ def observables(r):
     for k in MEMBRANE:
         o[k] = value_error(j, "membrane", k)
     o["shape_class"] = est(j, "membrane", "shape_class")
+    plot_run.plot_membrane_slices(r["dir"], j)
     o["fractions"] = est(j, "membrane", "shape_class_fractions")
+    o["spread"] = value_error(j, "membrane", "azimuthal_spread")
     o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
     o["dimple"] = ratio(o["ldmp"], o["lmax"])
     return o
@@ -234,7 +240,8 @@ def check(runs):
         print(f"{r['name']:8s} {fmt(o['vm_tau_over_Rcap']):17s} {o['shape_class']:13s} {fmt(o['aspect']):16s} "
               f"{fmt(o['dimple']):16s} {fmt(o['HT_over_HD']):16s} {fmt(o['dP_over_vm']):14s} {o['leak_per_bounce']:.2g} "
               f"({o['leak_count']:.0f} of {o['leak_bounces']:.3g})")
-        print(f"{'':8s} shape classes over the samples: {o['fractions']}")
+        print(f"{'':8s} shape classes over the samples: {o['fractions']}; azimuthal spread {fmt(o['spread'])}"
+              f" (axisymmetric below 0.15)")
     failed = []
 
     def crit(ok, what):
@@ -250,7 +257,7 @@ def check(runs):
         n = r["name"]
         if r["classes"]:
             crit(o["shape_class"] in r["classes"], f"{n}: shape class {o['shape_class']}, expected {' or '.join(sorted(r['classes']))}")
-        if n == "rbc218":
+        if r["base"] == "rbc218":
             a, d = o["aspect"], o["dimple"]
             crit(abs(a[0] - 1) <= PARACHUTE_ASPECT_TOL, f"{n}: lmax/(2 rmax) = {fmt(a)} within {PARACHUTE_ASPECT_TOL} of 1")
             crit(d[0] < 0.5, f"{n}: ldmp/lmax = {fmt(d)} below 0.5")
