@@ -11,7 +11,9 @@
 // cross products of the vertices relative to the point, exactly antisymmetric under swapping an
 // edge's ends, and a zero is resolved by the edge's direction (lexicographic order of its ends),
 // also antisymmetric: of two triangles sharing an edge that projects through the point, exactly
-// one counts it (or both or neither where the edge is a silhouette: parity kept). The ray must
+// one counts it (or both or neither where the edge is a silhouette: parity kept). A point above
+// or below the membrane's z extent is outside without a triangle test (most of a capillary's
+// particles, which lie in the cell's column but not beside it). The ray must
 // meet one closed surface, so each membrane is taken in one periodic image: the point is put in
 // its image nearest the membrane's centre (mean vertex position; membrane positions unwrapped)
 // and every triangle in its image nearest that centre, valid while a membrane extends less than
@@ -59,6 +61,8 @@ template <class Real, class Space> struct MeshInside {
     for (int m = 0; m < columns.n_membranes; ++m) {
       // the point and the triangles in their images nearest the membrane's box centre
       const Vec3<Real> cm = columns.grid(m).c, pc = min_image(p - cm, columns.L, columns.inv_L);
+      // above or below every triangle: the ray crosses the closed surface an even number of times
+      if (math::fabs(pc.z) > columns.grid(m).half.z) continue;
       bool odd = false;
       columns.for_each_bin(m, p, Vec3<Real>{0, 0, 0}, [&](int c) {
         for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {

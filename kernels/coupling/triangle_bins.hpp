@@ -97,7 +97,8 @@ KOKKOS_INLINE_FUNCTION void for_each_bin(const Grid<Real>& g, Vec3<Real> lo, Vec
 }
 
 // One membrane's bin box: centre c (in the membrane's image), half extent (n b / 2), bins of
-// side 1 / inv_b, n[0..2] bins per axis (n[2] = 1 for columns), the first bin's index base.
+// side 1 / inv_b, n[0..2] bins per axis (n[2] = 1 for columns, whose half[2] is then the half z
+// extent of the triangles' boxes), the first bin's index base.
 template <class Real> struct BinGrid {
   Vec3<Real> c, half;
   Real inv_b;
@@ -293,6 +294,7 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
           }
           G.inv_b = Real(1) / b;
           for (int d = 0; d < 3; ++d) G.half[d] = Real(0.5) * b * Real(G.n[d]);
+          if (columns) G.half[2] = Real(0.5) * ext[2];  // columns: the membrane's z extent (see BinGrid)
           G.c = ref[m] + Real(0.5) * (lo[m] + hi[m]);
           grid(m) = G;
           base += G.n[0] * G.n[1] * G.n[2];

@@ -109,6 +109,7 @@ TriangleBinsReference<Real> triangle_bins_reference(const std::vector<std::array
       G.half[d] = Real(0.5) * b * Real(G.n[d]);
       G.c[d] = ref[m][d] + Real(0.5) * (lo[m][d] + hi[m][d]);
     }
+    if (columns) G.half[2] = Real(0.5) * (hi[m][2] - lo[m][2]);  // columns keep the z extent
     for (int d = 0; d < (columns ? 2 : 3); ++d)
       if (2 * G.half[d] >= L[d])
         throw std::runtime_error("triangle_bins_reference: membrane " + std::to_string(m) + " spans " +
