@@ -212,7 +212,6 @@ def observables(r):
     for k in MEMBRANE:
         o[k] = value_error(j, "membrane", k)
     o["shape_class"] = est(j, "membrane", "shape_class")
-    plot_run.plot_membrane_slices(r["dir"], j)
     o["fractions"] = est(j, "membrane", "shape_class_fractions")
     o["spread"] = value_error(j, "membrane", "azimuthal_spread")
     o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
@@ -230,6 +229,7 @@ def check(runs):
     for r in runs:
         try:
             results[r["name"]] = observables(r)
+            plot_run.plot_membrane_slices(r["dir"], summary_state(r["dir"]))
         except MissingKey as e:
             missing.append(f"{r['name']} ({r['dir']}): {e}")
     print("\nrun      vm tau/Rcap       shape class   lmax/(2rmax)     ldmp/lmax        HT/HD            dP/vm          leaks/bounce")

@@ -23,12 +23,7 @@ import sys
 
 import numpy as np
 
-
-def read_vtp(path):
-    text = open(path).read()
-    pts = re.search(r'<Points><DataArray[^>]*>(.*?)</DataArray>', text, re.S).group(1)
-    con = re.search(r'Name="connectivity"[^>]*>(.*?)</DataArray>', text, re.S).group(1)
-    return np.array(pts.split(), dtype=float).reshape(-1, 3), np.array(con.split(), dtype=int).reshape(-1, 3)
+from membrane_vtp import read_vtp
 
 
 def bonds(tri):
@@ -77,7 +72,7 @@ def main():
         if s >= args.first_step:
             files.append((s, f))
     files.sort()
-    snaps = [read_vtp(f) for _, f in files]
+    snaps = [read_vtp(f)[:2] for _, f in files]  # (vertices, triangles)
     steps = np.array([s for s, _ in files])
     if len(snaps) < max(args.lags) + 2:
         sys.exit(f"need more than {max(args.lags) + 1} snapshots, have {len(snaps)}")

@@ -24,6 +24,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from membrane_vtp import read_vtp  # noqa: E402
+
 
 def read_csv(path):
     """Numeric columns of a CSV file (columns holding text, such as shape classes, are left out)."""
@@ -111,21 +113,6 @@ def plot_flow_profiles(run_dir, summary):
     fig.savefig(os.path.join(run_dir, "flow_profiles.png"), dpi=120)
 
 
-def read_vtp(path):
-    """Vertices, triangles and membrane ids of a membrane_*.vtp written by mpcflow (ASCII arrays)."""
-    text = open(path).read()
-
-    def array(name):
-        m = re.search(r'<DataArray[^>]*Name="%s"[^>]*>(.*?)</DataArray>' % name, text, re.S)
-        return np.array(m.group(1).split(), float) if m else None
-
-    pts = re.search(r"<Points><DataArray[^>]*>(.*?)</DataArray>", text, re.S).group(1)
-    x = np.array(pts.split(), float).reshape(-1, 3)
-    tri = array("connectivity").astype(int).reshape(-1, 3)
-    ids = array("membrane_id")
-    return x, tri, (ids.astype(int) if ids is not None else np.zeros(len(x), int))
-
-
 def plane_cut(x, tri, normal, offset):
     """Segments where the triangles cross the plane normal . r = offset (the paper's sliced snapshots)."""
     side = x @ normal - offset
@@ -168,9 +155,9 @@ def plot_membrane_slices(run_dir, summary):
         a.set_aspect("equal")
         a.set_xlabel(f"{name} - {name}$_c$")
         a.set_title(f"cut through the centroid, {name}-z plane", fontsize=9)
-    ax[0].set_ylabel("$z - z_c$ (flow upward)" if summary.get("flow_drive", {}).get("gravity", 0) >= 0 else "$z - z_c$")
-    m = summary.get("membrane", summary.get("membranes", [{}])[0] if summary.get("membranes") else {})
-    cls = m.get("shape_class", "")
+    upward = (summary.get("flow_drive") or {}).get("gravity", 0) >= 0  # null without a capillary
+    ax[0].set_ylabel("$z - z_c$ (flow " + ("upward)" if upward else "downward)"))
+    cls = (summary.get("membrane") or (summary.get("membranes") or [{}])[0]).get("shape_class", "")
     fig.suptitle(f"{summary['scene']}: {snaps[-1]}" + (f", class {cls}" if cls else ""), fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "membrane_slices.png"), dpi=120)

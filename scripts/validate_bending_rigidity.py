@@ -26,6 +26,8 @@ import time
 
 import numpy as np
 
+from membrane_vtp import read_points as read_vtp_points
+
 
 def real_sph_harm(lmax, theta, phi):
     """Real orthonormal spherical harmonics, columns ordered (l, m) with l = 0..lmax and
@@ -115,12 +117,6 @@ def spectrum_fit(spectra, ls, blocks, kT=1.0):
     jerr = np.sqrt((nb - 1) / nb * np.sum((jk - jk.mean(axis=0)) ** 2, axis=0))
     return {"kappa": kappa, "kappa_err": jerr[0], "sigma_bar": sigma, "sigma_bar_err": jerr[1],
             "chi2": chi2, "dof": len(ls) - 2, "spectrum": mean.tolist(), "spectrum_err": err.tolist()}
-
-
-def read_vtp_points(path):
-    text = open(path).read()
-    block = re.search(r'<Points><DataArray[^>]*>(.*?)</DataArray>', text, re.S).group(1)
-    return np.array(block.split(), dtype=float).reshape(-1, 3)
 
 
 def snapshot_spectra(run_dir, first_step, lmax):
