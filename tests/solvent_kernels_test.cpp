@@ -92,6 +92,23 @@ TYPED_TEST(SolventKernels, CellListMatchesReference) {
     solvent::build_cell_list(Exec(), x, s, g, cl);
     expect_same_cell_list(cl, cell_ref, members_ref, chunks);
   }
+  // Uneven cuts (chunk_balance.hpp moves them) give the same list: chunk k of C starts at
+  // n (k / C)^2, and an adaptive cut after a timed pass.
+  if constexpr (solvent::host_backend<Exec>::value) {
+    const int n = int(p.r.size());
+    for (int chunks : {2, 3, 7}) {
+      solvent::CellList<Exec> cl(n, g.n_cells(), chunks);
+      for (int k = 0; k <= chunks; ++k) cl.part.bound(k) = int(int64_t(n) * k * k / (chunks * chunks));
+      cl.part.cut_sub_blocks();
+      solvent::build_cell_list(Exec(), x, s, g, cl);
+      expect_same_cell_list(cl, cell_ref, members_ref, chunks);
+      cl.part.adaptive = true;
+      for (int pass = 0; pass < 3; ++pass) {
+        solvent::build_cell_list(Exec(), x, s, g, cl);
+        expect_same_cell_list(cl, cell_ref, members_ref, chunks);
+      }
+    }
+  }
 }
 
 // Particles that end a step outside the wall are counted, by the stream and by the fused stream

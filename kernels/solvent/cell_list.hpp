@@ -11,11 +11,16 @@
 //  * chunked (host backends): the particles are split into C contiguous chunks (C = number of
 //    threads); each chunk counts into its own row counts[c][cell] (no atomics, no false sharing),
 //    the scan gives each (cell, chunk) its start, and each chunk scatters its particles in order.
+//    Where the chunks are cut changes nothing in the output; with `part.adaptive` the cut
+//    follows the measured cost of the count pass (chunk_balance.hpp).
 //  * atomic (device backends, C would be too large): atomic counts, scan, atomic scatter, then
 //    an insertion sort inside each cell (about M = 10 members).
 // Traffic per particle: chunked reads r (3 Real), writes cell (int), reads cell, writes members.
 #include "kernels/common/rng.hpp"
+#include <chrono>
+#include <type_traits>
 #include "kernels/common/types.hpp"
+#include "kernels/solvent/chunk_balance.hpp"
 
 namespace mpcflow::solvent {
 template <class Real>
@@ -53,6 +58,7 @@ template <class Exec> struct CellList {
   Kokkos::View<int*, mem> members;  // [N] particle indices grouped by cell
   Kokkos::View<int**, Kokkos::LayoutRight, mem> counts;  // [C][n_cells] chunk counts / cursors
   int n_chunks = 1;  // 0 selects the atomic path
+  ChunkPartition part;  // the chunks' cut (chunked path)
 
   CellList() = default;
   CellList(int n_particles, int n_cells, int chunks)
@@ -60,19 +66,18 @@ template <class Exec> struct CellList {
         offset("mpcflow::cell_offset", n_cells + 1),
         members(Kokkos::view_alloc(Kokkos::WithoutInitializing, "mpcflow::cell_members"), n_particles),
         counts("mpcflow::cell_counts", chunks > 0 ? chunks : 1, n_cells),
-        n_chunks(chunks) {}
+        n_chunks(chunks),
+        part(n_particles, chunks > 0 ? chunks : 1) {}
   int n_cells() const { return int(offset.extent(0)) - 1; }
 };
 
-// Default number of chunks: one per thread on host backends, 0 (atomic path) on devices.
-template <class Exec> int default_chunks() {
-  using host = Kokkos::DefaultHostExecutionSpace;
-  if (!std::is_same<Exec, host>::value && !std::is_same<Exec, Kokkos::Serial>::value) return 0;
-  return Exec().concurrency();
-}
+// The host backends, where the chunked path runs.
+template <class Exec>
+using host_backend = std::integral_constant<bool, std::is_same<Exec, Kokkos::DefaultHostExecutionSpace>::value ||
+                                                      std::is_same<Exec, Kokkos::Serial>::value>;
 
-// First particle of chunk k of C: contiguous, near-equal chunks in particle order.
-KOKKOS_INLINE_FUNCTION int chunk_begin(int n, int k, int C) { return int(int64_t(n) * k / C); }
+// Default number of chunks: one per thread on host backends, 0 (atomic path) on devices.
+template <class Exec> int default_chunks() { return host_backend<Exec>::value ? Exec().concurrency() : 0; }
 
 template <class Exec> void scan_counts(const Exec& exec, CellList<Exec>& cl) {
   const int nc = cl.n_cells(), C = int(cl.counts.extent(0));
@@ -102,27 +107,46 @@ template <class Real, class Exec> struct CellOfParticle {
   KOKKOS_FORCEINLINE_FUNCTION int operator()(const int i) const { return cell_of(load3(x, i), s, g); }
 };
 
+// Chunked count (host backends: plain lambdas, they read the host clock): each chunk zeroes
+// and fills its own count row, and with an adaptive cut times its sub-blocks.
+template <class Exec, class Op> void count_cells_chunked(const Exec& exec, const int n, CellList<Exec>& cl, const Op& op) {
+  rebalance_chunks(cl.part, n);
+  const int C = cl.n_chunks, nc = cl.n_cells(), S = ChunkPartition::kSub;
+  const auto cell = cl.cell;
+  const auto counts = cl.counts;
+  const auto sub = cl.part.sub_bound;
+  const auto seconds = cl.part.seconds;
+  const bool timed = cl.part.adaptive;
+  using clock = std::chrono::steady_clock;
+  Kokkos::parallel_for(MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C), [=](const int k) {
+    for (int c = 0; c < nc; ++c) counts(k, c) = 0;
+    clock::time_point last = timed ? clock::now() : clock::time_point();
+    for (int j = k * S; j < (k + 1) * S; ++j) {
+      for (int i = sub(j); i < sub(j + 1); ++i) {
+        const int c = op(i);
+        cell(i) = c;
+        ++counts(k, c);
+      }
+      if (timed) {
+        const clock::time_point now = clock::now();
+        seconds(j) = std::chrono::duration<double>(now - last).count();
+        last = now;
+      }
+    }
+  });
+  exec.fence();
+  cl.part.timed = timed;
+}
+
 // Count pass (step 2): op(i) returns the cell of particle i. It may first move the particle (the
-// stream fuses in here, so positions are read from memory once per step). Chunked: each chunk
-// zeroes and fills its own count row.
+// stream fuses in here, so positions are read from memory once per step).
 template <class Exec, class Op> void count_cells(const Exec& exec, const int n, CellList<Exec>& cl, const Op& op) {
-  const int C = cl.n_chunks, nc = cl.n_cells();
+  if constexpr (host_backend<Exec>::value) {
+    if (cl.n_chunks > 0) return count_cells_chunked(exec, n, cl, op);
+  }
+  const int nc = cl.n_cells();
   auto cell = cl.cell;
   auto counts = cl.counts;
-  if (C > 0) {
-    Kokkos::parallel_for(
-        MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C),
-        KOKKOS_LAMBDA(const int k) {
-          for (int c = 0; c < nc; ++c) counts(k, c) = 0;
-          const int i1 = chunk_begin(n, k + 1, C);
-          for (int i = chunk_begin(n, k, C); i < i1; ++i) {
-            const int c = op(i);
-            cell(i) = c;
-            ++counts(k, c);
-          }
-        });
-    return;
-  }
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_zero"), Kokkos::RangePolicy<Exec>(exec, 0, nc),
       KOKKOS_LAMBDA(const int c) { counts(0, c) = 0; });
@@ -137,21 +161,27 @@ template <class Exec, class Op> void count_cells(const Exec& exec, const int n, 
 
 // Steps 3 and 4 after the count pass: scan, then scatter in particle order (chunked), or atomic
 // scatter and an insertion sort inside each cell (about M members) for the same order.
+// Chunked scatter, on the cut of the count pass.
+template <class Exec> void scatter_chunked(const Exec& exec, CellList<Exec>& cl) {
+  const auto cell = cl.cell;
+  const auto counts = cl.counts;
+  const auto members = cl.members;
+  const auto bound = cl.part.bound;
+  Kokkos::parallel_for(MPCFLOW_LABEL("solvent::cell_scatter"), Kokkos::RangePolicy<Exec>(exec, 0, cl.n_chunks),
+                       [=](const int k) {
+                         for (int i = bound(k); i < bound(k + 1); ++i) members(counts(k, cell(i))++) = i;
+                       });
+}
+
 template <class Exec> void finish_cell_list(const Exec& exec, CellList<Exec>& cl) {
-  const int n = int(cl.cell.extent(0)), C = cl.n_chunks, nc = cl.n_cells();
+  const int n = int(cl.cell.extent(0)), nc = cl.n_cells();
   auto cell = cl.cell;
   auto counts = cl.counts;
   auto members = cl.members;
   auto offset = cl.offset;
   scan_counts(exec, cl);
-  if (C > 0) {
-    Kokkos::parallel_for(
-        MPCFLOW_LABEL("solvent::cell_scatter"), Kokkos::RangePolicy<Exec>(exec, 0, C),
-        KOKKOS_LAMBDA(const int k) {
-          const int i0 = chunk_begin(n, k, C), i1 = chunk_begin(n, k + 1, C);
-          for (int i = i0; i < i1; ++i) members(counts(k, cell(i))++) = i;
-        });
-    return;
+  if constexpr (host_backend<Exec>::value) {
+    if (cl.n_chunks > 0) return scatter_chunked(exec, cl);
   }
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::cell_scatter_atomic"), Kokkos::RangePolicy<Exec>(exec, 0, n),

@@ -88,6 +88,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     else if (model_.spring_network) ms_.freeze_spring_network();
     dyn_ = std::make_unique<MembraneDynamics<Real, Small>>(model_, ms_);
     dyn_->compute_forces(ms_);
+    // the bounce-back's near particles sit in one index range: the sort's chunks follow the cost
+    state_.cells.part.adaptive = true;
     vertex_cells_ = solvent::CellList<Small>(ms_.n_vertices(), grid_.n_cells(), solvent::default_chunks<Small>() > 0 ? 1 : 0);
     bounce_.p = coupling::BounceParams<Real>::defaults(Real(1));
     bounce_.hits = coupling::HitBuffer<Real, Exec>(std::max(4096, 16 * int(ms_.topo.triangles.extent(0))));
