@@ -116,7 +116,7 @@ template <class Exec, class Op> void count_cells_chunked(const Exec& exec, const
   const auto counts = cl.counts;
   const auto sub = cl.part.sub_bound;
   const auto seconds = cl.part.seconds;
-  const bool timed = cl.part.adaptive;
+  const bool timed = cl.part.adaptive && C > 1;  // one chunk: nothing to balance
   using clock = std::chrono::steady_clock;
   Kokkos::parallel_for(MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C), [=](const int k) {
     for (int c = 0; c < nc; ++c) counts(k, c) = 0;
