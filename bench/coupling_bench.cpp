@@ -6,7 +6,8 @@
 // Stream/StreamCount/SolventStep of solvent_bench.cpp. Names: <Kernel>/rbc_capillary/<precision>/<particles>.
 // CoupledStep/rbc_capillary: one whole coupled step (membrane substeps, stream with bounce-back,
 // sort, impulses, flip sweep with veto, closing forces, collision with the vertices, leak check
-// every run.sync_every steps, reordering); SolventStep/rbc_capillary: the same scene without
+// every run.sync_every steps, reordering); CoupledStep/rbc_capillary_z20 the same with the cell at
+// z = 20 instead of 40 (the particle order puts it inside one thread's half); SolventStep/rbc_capillary: the same scene without
 // its [membrane] section, through the same program path (the ratio the target is on).
 // StreamCount/rbc_capillary is the plain fused stream on the same state, the baseline of
 // BounceBack (the stream with the bounce-back, fused with the count, plus the impulse fold);
@@ -58,15 +59,27 @@ struct RealRun {
   std::unique_ptr<RealPipe> p;
   uint32_t step = 0;
 };
+RealRun make_real_run(std::vector<std::string> set) {
+  set.push_back("run.precision=double");
+  const Scene s = load_scene("", set, rbc_capillary_toml());
+  RealRun run{std::make_unique<RealPipe>(s, walls::CylinderWall<double>{8.0, 9.0, 9.0},
+                                         observables::ProfileGeometry<double>{observables::ProfileAxis::radial, 9, 9, 0.5}, 16)};
+  for (; run.step < kWarmSteps; ++run.step) run.p->advance(run.step);
+  return run;
+}
+// The scene as it starts: the cell at z = lz / 2, where two threads' equal halves of the
+// (cell-ordered) particles meet, so each half holds half its near particles.
 RealRun& real_run() {
-  static RealRun r = [] {
-    const Scene s = load_scene("", {"run.precision=double"}, rbc_capillary_toml());
-    RealRun run{std::make_unique<RealPipe>(s, walls::CylinderWall<double>{8.0, 9.0, 9.0},
-                                           observables::ProfileGeometry<double>{observables::ProfileAxis::radial, 9, 9, 0.5}, 16)};
-    for (; run.step < kWarmSteps; ++run.step) run.p->advance(run.step);
-    return run;
-  }();
+  static RealRun r = make_real_run({});
   static const bool hook = (Kokkos::push_finalize_hook([] { r.p.reset(); }), true);  // free before Kokkos ends
+  (void)hook;
+  return r;
+}
+// The cell at z = lz / 4, inside one half: where a real run's cell is most of the time (it drifts
+// through the periodic box with the flow).
+RealRun& real_run_quarter() {
+  static RealRun r = make_real_run({"membrane.z=20"});
+  static const bool hook = (Kokkos::push_finalize_hook([] { r.p.reset(); }), true);
   (void)hook;
   return r;
 }
@@ -269,6 +282,10 @@ void BM_CoupledStep(benchmark::State& state) {
   RealRun& r = real_run();
   timed_loop(state, r.p->solvent().size(), [&] { r.p->advance(r.step++); });
 }
+void BM_CoupledStepQuarter(benchmark::State& state) {
+  RealRun& r = real_run_quarter();
+  timed_loop(state, r.p->solvent().size(), [&] { r.p->advance(r.step++); });
+}
 void BM_SolventStepSameScene(benchmark::State& state) {
   std::string t = rbc_capillary_toml();
   t = t.substr(0, t.find("[membrane]"));
@@ -296,6 +313,9 @@ void register_steps() {
   const long n_coupled = long(load_scene("", {}, t).n_particles());
   const long n_solvent = long(load_scene("", {}, t.substr(0, t.find("[membrane]"))).n_particles());
   benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary/double/" + std::to_string(n_coupled)).c_str(), BM_CoupledStep)
+      ->UseManualTime();
+  benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary_z20/double/" + std::to_string(n_coupled)).c_str(),
+                               BM_CoupledStepQuarter)
       ->UseManualTime();
   benchmark::RegisterBenchmark(("SolventStep/rbc_capillary/double/" + std::to_string(n_solvent)).c_str(),
                                BM_SolventStepSameScene)

@@ -214,11 +214,40 @@ TEST(Scene, PreRelaxationIsTheStandaloneDynamicsBeforeTheCoupledRun) {
   for (size_t i = 0; i < placed.x.size(); ++i)
     for (int d = 0; d < 3; ++d) ASSERT_EQ(all[first + 6 * i + 2 * d], placed.x[i][d]) << "vertex " << i;
 }
+// membrane.z puts the first cell's centroid there (a cell across z = 0 keeps unwrapped
+// coordinates), the train follows at lz / count; outside [0, lz) it is refused, key named.
+TEST(Scene, MembraneZPlacesTheFirstCell) {
+  auto centroid_z = [](const MembraneMesh& m, int k) {
+    double z = 0;
+    const int v0 = m.vertex_offset[k], v1 = m.vertex_offset[k + 1];
+    for (int i = v0; i < v1; ++i) z += m.x[i][2] / (v1 - v0);
+    return z;
+  };
+  for (double z : {0.5, 6.0, 11.5}) {
+    const MembraneMesh m = coupled_initial_mesh(load_scene("", {"membrane.z=" + std::to_string(z)}, small_coupled));
+    EXPECT_NEAR(centroid_z(m, 0), z, 1e-9);
+  }
+  EXPECT_NEAR(centroid_z(coupled_initial_mesh(load_scene("", {}, small_coupled)), 0), 6.0, 1e-9);
+  const std::string long_box = std::string(small_coupled) + "count = 2\n";
+  const MembraneMesh two = coupled_initial_mesh(load_scene("", {"box.lz=24", "membrane.z=2"}, long_box));
+  EXPECT_NEAR(centroid_z(two, 1) - centroid_z(two, 0), 12.0, 1e-9);
+  for (const char* bad : {"membrane.z=12", "membrane.z=-0.5"}) {
+    try {
+      load_scene("", {bad}, small_coupled);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find("membrane.z"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[0, 12)"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Keys of a membrane in the solvent, refused in a standalone membrane scene with the key named.
 TEST(Scene, CoupledMembraneKeysOnlyInACoupledScene) {
   const std::pair<const char*, const char*> cases[] = {{"membrane.relax_steps=100", "membrane.relax_steps' = 100"},
                                                        {"membrane.tilt=10", "membrane.tilt' = 10"},
-                                                       {"membrane.gravity=true", "membrane.gravity' = true"}};
+                                                       {"membrane.gravity=true", "membrane.gravity' = true"},
+                                                       {"membrane.z=3", "membrane.z' = 3"}};
   for (const auto& [set, named] : cases) {
     try {
       load_scene("", {set}, "[membrane]\nvertices = 42\narea = 60\nvolume = 30\n");

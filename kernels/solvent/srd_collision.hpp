@@ -108,8 +108,13 @@ void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3Vi
   auto members = cl.members;
   const CollisionParams<Real> p = params;
   const Grid<Real> g = grid;
+  // Cells handed out in runs of 256 as threads free up (dynamic schedule; ignored on a device):
+  // the cells are independent and their random numbers are keyed by cell and step, so the
+  // outcome does not depend on which thread takes which; on the 2-vCPU test machine one thread
+  // runs ~1.4x slower than the other (bench/RESULTS.md), and a static split waits for it.
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("solvent::srd_collision"), Kokkos::RangePolicy<Exec>(exec, 0, cl.n_cells()),
+      MPCFLOW_LABEL("solvent::srd_collision"),
+      Kokkos::RangePolicy<Exec, Kokkos::Schedule<Kokkos::Dynamic>>(exec, 0, cl.n_cells(), Kokkos::ChunkSize(256)),
       KOKKOS_LAMBDA(const int c) {
         const int b = offset(c), e = offset(c + 1), n = e - b;
         const int xb = extra.begin(c), xe = extra.end(c), n_all = n + (xe - xb);

@@ -26,6 +26,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class SolventPipeline
         profile_geom_(profile),
         profile_bins_("mpcflow::profile_bins", n_bins),
         stage_({"stream_count", "cell_sort", "collision", "reorder", "observables"}, check_every_) {
+    state_.cells.part.adaptive = true;  // the sort's chunks follow the threads' measured speed (chunk_balance.hpp)
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
     const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
     collide_ = {Real(std::cos(alpha)), Real(std::sin(alpha)), Real(s.solvent.kT), fill,

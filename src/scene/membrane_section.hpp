@@ -26,6 +26,7 @@ struct MembraneSection {
   int network_step = 0;    // rbc: step at which the current bonds become the spring network
   int relax_steps = 0;     // coupled: standalone relaxation of the start mesh before the run
   double tilt = 0;         // coupled: degrees between the placed cell's short axis and z
+  double z = 0;            // coupled: axial position of the first cell's centroid (default box.lz / (2 count))
   bool gravity = false;    // coupled: solvent.gravity also acts on the vertices (m g along z)
 };
 

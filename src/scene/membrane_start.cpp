@@ -42,7 +42,11 @@ MembraneMesh placed_train(const Scene& s, const MembraneMesh& one) {
                      " membranes of length " + std::to_string(z_hi - z_lo) + " and width " + std::to_string(2 * r_max) +
                      " do not fit the box " + std::to_string(s.box.lx) + " x " + std::to_string(s.box.ly) + " x " +
                      std::to_string(s.box.lz) + "; allowed: length < 0.9 box.lz / count, width < 0.9 box.lx, box.ly");
-  return capillary_train(one, n, cx, cy, s.box.lz, tilt);
+  // the train's first cell at membrane.z (coordinates need not lie in the box: unwrapped)
+  MembraneMesh train = capillary_train(one, n, cx, cy, s.box.lz, tilt);
+  const double dz = s.membrane.z - 0.5 * s.box.lz / n;
+  for (auto& p : train.x) p[2] += dz;
+  return train;
 }
 }  // namespace
 

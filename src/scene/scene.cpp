@@ -132,6 +132,7 @@ static void check_coupled_membrane(TomlReader& in, Scene& s) {
     if (in.has(key))
       throw SceneError(std::string("scene key '") + key + "': not used in a coupled scene (membrane and solvent: step "
                        "solvent.dt, heat bath the collisions at solvent.kT); allowed: leave it out");
+  s.membrane.z = in.real("membrane.z", s.box.lz / (2 * s.membrane.count), Range{0.0, s.box.lz, false, true});
   if (!in.has("membrane.substeps")) s.membrane.substeps = int(std::ceil(s.solvent.dt / 0.0084 - 1e-9));
   s.membrane.dt = s.solvent.dt;
   s.membrane.friction = 0;
@@ -221,6 +222,9 @@ Scene parse_scene(const toml::table& table) {
   else if (s.membrane.enabled && s.membrane.tilt != 0)
     throw SceneError("scene key 'membrane.tilt' = " + num(s.membrane.tilt) +
                      ": a standalone membrane is not placed in a capillary; allowed: 0 (tilt is for a membrane in a [solvent])");
+  else if (s.membrane.enabled && in.has("membrane.z"))
+    throw SceneError("scene key 'membrane.z' = " + num(in.real("membrane.z", 0, Range::closed(-1e300, 1e300))) +
+                     ": a standalone membrane is not placed in a capillary; allowed: leave it out (z is for a membrane in a [solvent])");
   else if (s.membrane.enabled && s.membrane.gravity)
     throw SceneError("scene key 'membrane.gravity' = true: a standalone membrane has no solvent.gravity to feel; allowed: "
                      "false (gravity on the vertices is for a membrane in a [solvent])");
