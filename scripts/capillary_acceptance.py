@@ -146,7 +146,8 @@ def run_one(exe, r, threads, progress_every):
         cmd = [exe, "run", "--resume", r["dir"]]
         print(f"[{r['name']}] resuming from {r['dir']}/checkpoint")
     else:
-        cmd = [exe, "run", r["path"], "--out", r["dir"]] + [a for x in r["sets"] for a in ("--set", x)]
+        start = ["--from", r["from"]] if r.get("from") else []  # a sweep's stage: the previous stage's state
+        cmd = [exe, "run", r["path"], "--out", r["dir"]] + start + [a for x in r["sets"] for a in ("--set", x)]
         print(f"[{r['name']}] starting: {' '.join(cmd)}")
     sys.stdout.flush()
     master, slave = pty.openpty()
@@ -176,6 +177,20 @@ def run_one(exe, r, threads, progress_every):
             break
     os.close(master)
     return proc.wait()
+
+
+def run_in_turn(exe, runs, threads, progress_every, announce=lambda k, r: None):
+    """run_one for each run in order; 0, or the script's exit status (2 interrupted, 3 failed)."""
+    for k, r in enumerate(runs):
+        announce(k, r)
+        st = run_one(exe, r, threads, progress_every)
+        if st == 5:
+            print(f"[{r['name']}] interrupted; rerun the script to resume it")
+            return 2
+        if st != 0:
+            print(f"[{r['name']}] mpcflow exited with status {st} (see the messages above and {r['dir']})")
+            return 3
+    return 0
 
 
 def est(j, *path):
@@ -319,14 +334,9 @@ def main():
         if args.estimate_only:
             return 0
         os.makedirs(args.out, exist_ok=True)
-        for r in runs:
-            st = run_one(args.exe, r, args.threads, args.progress_every)
-            if st == 5:
-                print(f"[{r['name']}] interrupted; rerun the script to resume it")
-                return 2
-            if st != 0:
-                print(f"[{r['name']}] mpcflow exited with status {st} (see the messages above and {r['dir']})")
-                return 3
+        st = run_in_turn(args.exe, runs, args.threads, args.progress_every)
+        if st:
+            return st
     return check(runs)
 
 

@@ -47,6 +47,9 @@ if(MPCFLOW_PYTHON3)
   # the membrane slices of scripts/plot_run.py (plane cuts, the .vtp reader); python3-matplotlib
   add_test(NAME plot-run COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_run_test.py)
   set_tests_properties(plot-run PROPERTIES TIMEOUT 120)
+  # scripts/flow_sweep.py: two short stages from a short run's end state
+  add_test(NAME flow-sweep COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/flow_sweep_test.py $<TARGET_FILE:mpcflow>)
+  set_tests_properties(flow-sweep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # Diagnostic, not a test: replays and classifies the leaks of a run traced with run.leak_trace.

@@ -1,0 +1,40 @@
+#!/usr/bin/python3
+"""Smoke test of scripts/flow_sweep.py (tests/CMakeLists.txt: ctest flow-sweep): a short default
+scene, then a two-stage sweep from its end state; each stage must start from the previous one's
+checkpoint at its own flow, a rerun must skip the finished stages, and the table must list both.
+Usage: flow_sweep_test.py MPCFLOW_EXE"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SWEEP = os.path.join(HERE, "..", "scripts", "flow_sweep.py")
+SHORT = ["--set", "run.sample_every=5", "--set", "run.blocks=2"]
+
+
+def main(exe):
+    with tempfile.TemporaryDirectory() as tmp:
+        start = os.path.join(tmp, "start")
+        subprocess.run([exe, "run", "--out", start, "--steps", "10", "--set", "run.warmup=0", "--set",
+                        "membrane.relax_steps=50", "-q"] + SHORT, check=True, env=dict(os.environ, OMP_NUM_THREADS="2"))
+        cmd = [sys.executable, SWEEP, "--exe", exe, "--start", start, "--flows", "100", "60", "--name", "s", "--out", tmp,
+               "--warmup", "5", "--steps", "10", "--threads", "2", "--progress-every", "0"] + SHORT
+        first = subprocess.run(cmd, capture_output=True, text=True)
+        assert first.returncode == 0, first.stdout + first.stderr
+        for v, prev in (("100", start), ("60", os.path.join(tmp, "s-v100"))):
+            with open(os.path.join(tmp, f"s-v{v}", "summary.json")) as f:
+                s = json.load(f)
+            assert s["completed"], v
+            assert s["flow_drive"]["vm_tau_over_Rcap_input"] == float(v), s["flow_drive"]
+            assert f"vm tau/Rcap {v} from {os.path.abspath(prev)}" in first.stdout, first.stdout
+        rows = [line for line in first.stdout.splitlines() if line.startswith("s-v")]
+        assert len(rows) == 2 and all("+-" in r for r in rows), first.stdout
+        again = subprocess.run(cmd, capture_output=True, text=True)
+        assert again.returncode == 0 and again.stdout.count("complete in") == 2, again.stdout
+    print("flow_sweep: ok")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
