@@ -67,21 +67,24 @@ RealRun make_real_run(std::vector<std::string> set) {
   for (; run.step < kWarmSteps; ++run.step) run.p->advance(run.step);
   return run;
 }
+// The run kept for all users of one placement, freed before Kokkos ends.
+RealRun& kept(RealRun& r) {
+  Kokkos::push_finalize_hook([&r] { r.p.reset(); });
+  return r;
+}
 // The scene as it starts: the cell at z = lz / 2, where two threads' equal halves of the
 // (cell-ordered) particles meet, so each half holds half its near particles.
 RealRun& real_run() {
   static RealRun r = make_real_run({});
-  static const bool hook = (Kokkos::push_finalize_hook([] { r.p.reset(); }), true);  // free before Kokkos ends
-  (void)hook;
-  return r;
+  static RealRun& once = kept(r);
+  return once;
 }
 // The cell at z = lz / 4, inside one half: where a real run's cell is most of the time (it drifts
 // through the periodic box with the flow).
 RealRun& real_run_quarter() {
   static RealRun r = make_real_run({"membrane.z=20"});
-  static const bool hook = (Kokkos::push_finalize_hook([] { r.p.reset(); }), true);
-  (void)hook;
-  return r;
+  static RealRun& once = kept(r);
+  return once;
 }
 
 template <class Real, class V> void copy_into(const V& from, const Vec3View<Real, Exec>& to) {
@@ -278,12 +281,8 @@ template <class Real> void BM_VertexWall(benchmark::State& state) {
 
 // The whole coupled step of the real run, and the solvent-only step of the same scene through
 // the same program path (make_pipeline of rbc_capillary.toml without its [membrane] section).
-void BM_CoupledStep(benchmark::State& state) {
-  RealRun& r = real_run();
-  timed_loop(state, r.p->solvent().size(), [&] { r.p->advance(r.step++); });
-}
-void BM_CoupledStepQuarter(benchmark::State& state) {
-  RealRun& r = real_run_quarter();
+template <RealRun& (*Run)()> void BM_CoupledStep(benchmark::State& state) {
+  RealRun& r = Run();
   timed_loop(state, r.p->solvent().size(), [&] { r.p->advance(r.step++); });
 }
 void BM_SolventStepSameScene(benchmark::State& state) {
@@ -312,10 +311,10 @@ void register_steps() {
   std::string t = rbc_capillary_toml();
   const long n_coupled = long(load_scene("", {}, t).n_particles());
   const long n_solvent = long(load_scene("", {}, t.substr(0, t.find("[membrane]"))).n_particles());
-  benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary/double/" + std::to_string(n_coupled)).c_str(), BM_CoupledStep)
+  benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary/double/" + std::to_string(n_coupled)).c_str(), BM_CoupledStep<real_run>)
       ->UseManualTime();
   benchmark::RegisterBenchmark(("CoupledStep/rbc_capillary_z20/double/" + std::to_string(n_coupled)).c_str(),
-                               BM_CoupledStepQuarter)
+                               BM_CoupledStep<real_run_quarter>)
       ->UseManualTime();
   benchmark::RegisterBenchmark(("SolventStep/rbc_capillary/double/" + std::to_string(n_solvent)).c_str(),
                                BM_SolventStepSameScene)

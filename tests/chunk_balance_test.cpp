@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 #include "kernels/solvent/chunk_balance.hpp"
+#include "src/reference/solvent_reference.hpp"
 
 using mpcflow::solvent::ChunkPartition;
 using mpcflow::solvent::rebalance_chunks;
@@ -61,6 +62,14 @@ TEST(ChunkBalance, ConvergesToTheEvenSplitOfAConcentratedCost) {
     EXPECT_EQ(p.bound(0), 0);
     EXPECT_EQ(p.bound(C), n);
     for (int k = 0; k < C; ++k) EXPECT_GE(p.bound(k + 1) - p.bound(k), n / (4 * C));
+    // against the serial twin's exact even split: the cost between the two cuts is within the
+    // same 2% of a chunk's share
+    const std::vector<int> ref = mpcflow::reference::even_split_reference(cost, C);
+    for (int k = 1; k < C; ++k) {
+      double between = 0;
+      for (int i = std::min(p.bound(k), ref[k]); i < std::max(p.bound(k), ref[k]); ++i) between += cost[i];
+      EXPECT_LT(between, 0.02 * total / C) << C << " chunks, cut " << k << ": " << p.bound(k) << " against " << ref[k];
+    }
   }
 }
 

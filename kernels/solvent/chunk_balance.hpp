@@ -13,10 +13,11 @@
 // by ~vm h per step, far slower than the cut converges (a few steps). Each chunk keeps at least
 // 1/(4C) of the particles, so the scatter (uniform cost per particle, same cut) stays within
 // 2x of balanced. Host only: on a device the cell sort is atomic and has no chunks.
+// Serial twin: reference::even_split_reference (src/reference/chunk_balance_reference.cpp), the
+// exact even split of known per-particle costs that the cut converges to.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 #include <Kokkos_Core.hpp>
 
 namespace mpcflow::solvent {
@@ -59,9 +60,7 @@ inline void rebalance_chunks(ChunkPartition& p, int n) {
   double total = 0;
   for (int j = 0; j < S; ++j) total += p.seconds(j);
   if (!(total > 0)) return;
-  std::vector<int> next(C + 1);
-  next[0] = 0;
-  next[C] = n;
+  // in place: cut k's move reads its own old position and the sub-blocks, which stay as timed
   double cum = 0;
   int j = 0;
   for (int k = 1; k < C; ++k) {
@@ -69,12 +68,11 @@ inline void rebalance_chunks(ChunkPartition& p, int n) {
     while (j < S - 1 && cum + p.seconds(j) < target) cum += p.seconds(j++);
     const double frac = p.seconds(j) > 0 ? (target - cum) / p.seconds(j) : 0.0;
     const double at = p.sub_bound(j) + frac * (p.sub_bound(j + 1) - p.sub_bound(j));
-    next[k] = int(std::lround(0.5 * (p.bound(k) + at)));
+    p.bound(k) = int(std::lround(0.5 * (p.bound(k) + at)));
   }
   const int least = std::max(1, n / (4 * C));
-  for (int k = 1; k < C; ++k) next[k] = std::max(next[k], next[k - 1] + least);
-  for (int k = C - 1; k >= 1; --k) next[k] = std::min(next[k], next[k + 1] - least);
-  for (int k = 0; k <= C; ++k) p.bound(k) = next[k];
+  for (int k = 1; k < C; ++k) p.bound(k) = std::max(p.bound(k), p.bound(k - 1) + least);
+  for (int k = C - 1; k >= 1; --k) p.bound(k) = std::min(p.bound(k), p.bound(k + 1) - least);
   p.cut_sub_blocks();
 }
 }  // namespace mpcflow::solvent

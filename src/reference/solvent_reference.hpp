@@ -65,4 +65,9 @@ template <class Real>
 void srd_collision_reference(Particles<Real>& p, const std::vector<std::vector<int>>& members,
                              std::array<Real, 3> shift, const BoxSpec<Real>& box, const WallSpec<Real>& wall,
                              const CollisionSpec& spec, const ExtraCellMembers<Real>& extra);
+
+// Twin of the adaptive chunk cut (kernels/solvent/chunk_balance.hpp): the C + 1 bounds of the
+// contiguous cut of particles with the given costs where each chunk's cost first reaches k / C of
+// the total (the even split the adaptive cut converges to).
+std::vector<int> even_split_reference(const std::vector<double>& cost, int C);
 }  // namespace mpcflow::reference
