@@ -10,13 +10,17 @@ increasing, parachutes for decreasing flow).
   /usr/bin/python3 scripts/flow_sweep.py --start ... --flows ... --name up --check-only  # the table
 
 Stage k goes to OUT/NAME-vFLOW (the flow as given); rerunning the script resumes an unfinished
-stage and skips a finished one, so Ctrl-C is safe. Each stage runs --warmup steps (the transient
+stage and skips a finished one, so Ctrl-C is safe. With --seeds S1 S2 ... each seed is a sweep of
+its own from the same start (run.seed = S: another noise realisation of the same physics), its
+stages in OUT/NAME-sS-vFLOW, and --jobs N runs N of these sweeps at once (N x --threads cores):
+the trajectories a stochastic transition needs (scripts/escape_times.py OUT/NAME-s*-vFLOW). Each stage runs --warmup steps (the transient
 into the new flow, not sampled) and --steps sampled steps. The table gives per stage the
 measured vm tau / Rcap, the shape classes over the samples, lmax / (2 rmax), ldmp / lmax, the
 azimuthal spread, HT/HD, dP_ves / vm (block-averaged errors from summary.json) and the leaks.
 Exit status: 0 done, 2 a stage is missing or unfinished (--check-only), 3 a run failed.
 """
 import argparse
+import concurrent.futures
 import os
 import sys
 
@@ -25,15 +29,22 @@ import capillary_acceptance as acc  # run_in_turn (progress relay, resume), obse
 ROOT = acc.ROOT
 
 
-def stages(args):
+def stages(args, seed=None):
+    """The stages of one sweep (one seed: the scene's own, or run.seed = seed)."""
     prev, out = os.path.abspath(args.start), []
+    name = args.name if seed is None else f"{args.name}-s{seed}"
     for v in args.flows:
-        d = os.path.join(args.out, f"{args.name}-v{v:g}")
-        out.append({"name": f"{args.name}-v{v:g}", "dir": d, "from": prev, "path": os.path.join(prev, "scene.toml"),
+        d = os.path.join(args.out, f"{name}-v{v:g}")
+        out.append({"name": f"{name}-v{v:g}", "dir": d, "from": prev, "path": os.path.join(prev, "scene.toml"),
                     "sets": [f"solvent.vm_tau_over_rcap={v:g}", f"run.warmup={args.warmup}", f"run.steps={args.steps}",
-                             f"run.name={args.name}-v{v:g}"] + args.set})
+                             f"run.name={name}-v{v:g}"] + ([] if seed is None else [f"run.seed={seed}"]) + args.set})
         prev = d
     return out
+
+
+def run_sweep(args, runs):
+    return acc.run_in_turn(args.exe, runs, args.threads, args.progress_every, lambda k, r: print(
+        f"[{r['name']}] stage {k + 1} of {len(runs)}: vm tau/Rcap {args.flows[k]:g} from {r['from']}", flush=True))
 
 
 def table(runs):
@@ -66,6 +77,8 @@ def main():
     ap.add_argument("--steps", type=int, default=100000, help="sampled steps per stage")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="another scene key for every stage")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--seeds", nargs="+", type=int, metavar="SEED", help="one sweep per seed (run.seed), OUT/NAME-sSEED-vFLOW")
+    ap.add_argument("--jobs", type=int, default=1, help="sweeps run at once with --seeds (each on --threads threads)")
     ap.add_argument("--progress-every", type=float, default=30.0, metavar="SECONDS")
     ap.add_argument("--check-only", action="store_true")
     args = ap.parse_args()
@@ -73,14 +86,18 @@ def main():
         sys.exit(f"flow_sweep: no mpcflow at {args.exe} (build it: bash scripts/build.sh, or --exe)")
     if not os.path.exists(os.path.join(args.start, "checkpoint")) or not os.path.exists(os.path.join(args.start, "scene.toml")):
         sys.exit(f"flow_sweep: --start {args.start} is not a finished run (needs its checkpoint and scene.toml)")
-    runs = stages(args)
+    if args.jobs < 1 or (args.jobs > 1 and not args.seeds):
+        sys.exit(f"flow_sweep: --jobs {args.jobs} is not allowed: at least 1, and more than 1 only with --seeds")
+    if args.seeds and any("run.seed=" in x.replace(" ", "") for x in args.set):
+        sys.exit("flow_sweep: --seeds and --set run.seed=... both set the seed: give one")
+    sweeps = [stages(args, s) for s in args.seeds] if args.seeds else [stages(args)]
     if not args.check_only:
         os.makedirs(args.out, exist_ok=True)
-        st = acc.run_in_turn(args.exe, runs, args.threads, args.progress_every, lambda k, r: print(
-            f"[{args.name}] stage {k + 1} of {len(runs)}: vm tau/Rcap {args.flows[k]:g} from {r['from']}", flush=True))
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            st = max(pool.map(lambda runs: run_sweep(args, runs), sweeps))
         if st:
             return st
-    return table(runs)
+    return max(table(runs) for runs in sweeps)
 
 
 if __name__ == "__main__":

@@ -33,6 +33,24 @@ def main(exe):
         assert len(rows) == 2 and all("+-" in r for r in rows), first.stdout
         again = subprocess.run(cmd, capture_output=True, text=True)
         assert again.returncode == 0 and again.stdout.count("complete in") == 2, again.stdout
+        # one sweep per seed from the same start, two at once
+        seeds = [sys.executable, SWEEP, "--exe", exe, "--start", start, "--flows", "100", "--name", "m", "--out", tmp,
+                 "--warmup", "5", "--steps", "10", "--threads", "1", "--progress-every", "0", "--seeds", "3", "4",
+                 "--jobs", "2"] + SHORT
+        both = subprocess.run(seeds, capture_output=True, text=True)
+        assert both.returncode == 0, both.stdout + both.stderr
+        series = []
+        for seed in (3, 4):
+            d = os.path.join(tmp, f"m-s{seed}-v100")
+            with open(os.path.join(d, "scene.toml")) as f:
+                assert f"seed = {seed}\n" in f.read()
+            assert f"vm tau/Rcap 100 from {os.path.abspath(start)}" in both.stdout, both.stdout
+            with open(os.path.join(d, "coupled_timeseries.csv")) as f:
+                series.append(f.read())
+        assert series[0] != series[1], "two seeds gave the same trajectory"
+        assert sum(line.startswith("m-s") for line in both.stdout.splitlines()) == 2, both.stdout
+        bad = subprocess.run(seeds + ["--set", "run.seed=9"], capture_output=True, text=True)
+        assert bad.returncode != 0 and "--seeds" in bad.stderr, bad.stderr
     print("flow_sweep: ok")
 
 
