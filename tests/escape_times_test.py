@@ -129,8 +129,9 @@ def test_command_line():
         fake_run(b, 61000, 0, 40000, 80.0, leaves, origin=1000)
         fake_run(c, 1000, 20000, 80000, 80.0, lambda t: "discocyte")
         js = os.path.join(tmp, "e.json")
-        status, out, _ = run_cli([f"{a}+{b}", c, "--json", js])
-        assert status == 0, out
+        png = os.path.join(tmp, "e.png")
+        status, out, _ = run_cli([f"{a}+{b}", c, "--json", js, "--plot", png])
+        assert status == 0 and os.path.getsize(png) > 0, out
         g = json.load(open(js))["groups"][0]
         assert (g["n"], g["escaped"]) == (2, 1), g
         assert [t["kind"] for t in g["trajectories"]] == ["event", "censored"]
