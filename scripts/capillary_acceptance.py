@@ -231,7 +231,14 @@ def observables(r):
     o["spread"] = value_error(j, "membrane", "azimuthal_spread")
     o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
     o["dimple"] = ratio(o["ldmp"], o["lmax"])
+    # the dimple from the rim's mean height (docs/physics.md §8); runs before it have none
+    m = j["membrane"].get("ldmp_rim_over_lmax")
+    o["dimple_rim"] = (float(m["value"]), float(m["error"])) if isinstance(m, dict) else None
     return o
+
+
+def fmt_rim(o):
+    return f"; ldmp/lmax from the rim's mean height {fmt(o['dimple_rim'])}" if o.get("dimple_rim") else ""
 
 
 def fmt(ve, digits=3):
@@ -256,7 +263,7 @@ def check(runs):
               f"{fmt(o['dimple']):16s} {fmt(o['HT_over_HD']):16s} {fmt(o['dP_over_vm']):14s} {o['leak_per_bounce']:.2g} "
               f"({o['leak_count']:.0f} of {o['leak_bounces']:.3g})")
         print(f"{'':8s} shape classes over the samples: {o['fractions']}; azimuthal spread {fmt(o['spread'])}"
-              f" (axisymmetric below 0.15)")
+              f" (axisymmetric below 0.15){fmt_rim(o)}")
     failed = []
 
     def crit(ok, what):

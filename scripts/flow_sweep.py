@@ -61,7 +61,7 @@ def table(runs):
         classes = ", ".join(f"{k} {v:.2f}" for k, v in sorted(o["fractions"].items(), key=lambda kv: -kv[1]))
         print(f"{r['name']:18s} {acc.fmt(o['vm_tau_over_Rcap']):17s} {acc.fmt(o['aspect']):16s} {acc.fmt(o['dimple']):16s} "
               f"{acc.fmt(o['spread']):16s} {acc.fmt(o['HT_over_HD']):16s} {acc.fmt(o['dP_over_vm']):14s} "
-              f"{o['leak_count']:.0f}/{o['leak_bounces']:.3g}, {classes}")
+              f"{o['leak_count']:.0f}/{o['leak_bounces']:.3g}, {classes}{acc.fmt_rim(o)}")
     return 2 if missing else 0
 
 

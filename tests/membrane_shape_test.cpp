@@ -180,6 +180,8 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   EXPECT_NEAR(para.rmax, 5.0, 0.05);
   EXPECT_NEAR(para.lmax, 7.66, 0.1);       // 5 + 2.66: the rear rim's lowest point at rho ~ 3.6
   EXPECT_NEAR(para.ldmp, 1.16, 0.1);       // rear pole at -1.5
+  // a body of revolution: its rim has one height, and the rim-mean depth is the same
+  EXPECT_NEAR(para.ldmp_rim, para.ldmp, 0.02 * para.lmax);
   EXPECT_LT(para.profile.dimple_front, 0.05);
   EXPECT_GT(para.profile.h_front, 0);
   EXPECT_LT(para.profile.h_rear, 0);       // concave rear
@@ -190,6 +192,13 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   const FlowShape tilted = flow(moved(dimpled_bullet(3.5), 20, 1, -2));
   EXPECT_FALSE(tilted.axisymmetric);
   EXPECT_EQ(tilted.flow_class, "slipper");
+  // tilted, the rim's lowest point drops by ~r sin(20 deg) (r ~ 3.6, the rim's radius) and drags
+  // z_min with it; the 8 sectors' mean rim drops by a quarter of that (the mean over 45-degree
+  // sectors of the highest cos in each, 1.92 / 8 for a rigid ring), so the difference is
+  // ~0.76 r sin(20 deg) = 0.94; the band allows for the ring not being rigid under the tilt
+  EXPECT_GT(tilted.ldmp - tilted.ldmp_rim, 0.5 * 3.6 * std::sin(20 * M_PI / 180));
+  EXPECT_LT(tilted.ldmp - tilted.ldmp_rim, 1.0 * 3.6 * std::sin(20 * M_PI / 180));
+  EXPECT_LT(std::fabs(tilted.ldmp_rim - para.ldmp), std::fabs(tilted.ldmp - para.ldmp));
   const FlowShape off = flow(moved(dimpled_bullet(3.5), 0, 1, -2 + 2.4));
   EXPECT_NEAR(off.offset, 2.4, 0.05);
   EXPECT_EQ(off.flow_class, "slipper");

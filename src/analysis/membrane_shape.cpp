@@ -244,29 +244,48 @@ std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, doub
   return rest.shape_class;
 }
 
-// In kSectors azimuthal sectors about the z line through c: the ranges over the sectors of the
-// lowest z, the highest z (over length) and the largest distance from the line (over its maximum).
-double azimuthal_spread(const MembraneMesh& m, int v0, int v1, const V3& c, double length) {
+// The vertices in kSectors azimuthal sectors about the z line through c: per sector the lowest
+// and highest z and the largest distance from the line (far < 0: an empty sector).
+struct Sectors {
   std::array<double, kSectors> lo, hi, far;
-  lo.fill(1e300); hi.fill(-1e300); far.fill(-1);
   double far_max = 0;
+};
+Sectors sectors_about(const MembraneMesh& m, int v0, int v1, const V3& c) {
+  Sectors s;
+  s.lo.fill(1e300); s.hi.fill(-1e300); s.far.fill(-1);
   for (int i = v0; i < v1; ++i) {
     const V3 d = pos(m, i) - c;
     const double phi = std::atan2(d[1], d[0]), rho = std::hypot(d[0], d[1]);
     const int k = std::min(kSectors - 1, int((phi + M_PI) / (2 * M_PI) * kSectors));
-    lo[k] = std::min(lo[k], d[2]);
-    hi[k] = std::max(hi[k], d[2]);
-    far[k] = std::max(far[k], rho);
-    far_max = std::max(far_max, rho);
+    s.lo[k] = std::min(s.lo[k], d[2]);
+    s.hi[k] = std::max(s.hi[k], d[2]);
+    s.far[k] = std::max(s.far[k], rho);
+    s.far_max = std::max(s.far_max, rho);
   }
+  return s;
+}
+
+// The largest of the ranges over the sectors of the lowest z, the highest z (over length) and
+// the largest distance from the line (over its maximum).
+double azimuthal_spread(const Sectors& s, double length) {
   double spread = 0;
-  for (const auto* a : {&lo, &hi, &far}) {
+  for (const auto* a : {&s.lo, &s.hi, &s.far}) {
     double mn = 1e300, mx = -1e300;
     for (int k = 0; k < kSectors; ++k)
-      if (far[k] >= 0) { mn = std::min(mn, (*a)[k]); mx = std::max(mx, (*a)[k]); }
-    spread = std::max(spread, (mx - mn) / (a == &far ? far_max : length));
+      if (s.far[k] >= 0) { mn = std::min(mn, (*a)[k]); mx = std::max(mx, (*a)[k]); }
+    spread = std::max(spread, (mx - mn) / (a == &s.far ? s.far_max : length));
   }
   return spread;
+}
+
+// Mean over the sectors of the rear end's height, (z - c_z) times the flow direction: the
+// sectors' lowest z for a flow along +z, their highest for -z.
+double rear_rim_mean(const Sectors& s, int direction) {
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < kSectors; ++k)
+    if (s.far[k] >= 0) { sum += direction >= 0 ? s.lo[k] : -s.hi[k]; ++n; }
+  return n > 0 ? sum / n : 0.0;
 }
 }  // namespace
 
@@ -279,7 +298,11 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
   for (int i = v0; i < v1; ++i) f.rmax = std::max(f.rmax, std::hypot(mesh.x[i][0] - cap.cx, mesh.x[i][1] - cap.cy));
   f.ldmp = f.profile.dimple_rear;
   f.offset = std::hypot(com[0] - cap.cx, com[1] - cap.cy);
-  f.azimuthal_spread = azimuthal_spread(mesh, v0, v1, com, f.lmax);
+  const Sectors sec = sectors_about(mesh, v0, v1, com);
+  f.azimuthal_spread = azimuthal_spread(sec, f.lmax);
+  // the same dimple from the rim's mean height: the lowest crossing is z_min + dimple_rear
+  if (!f.profile.crossings.empty())
+    f.ldmp_rim = std::max(0.0, f.profile.z_min + f.profile.dimple_rear - rear_rim_mean(sec, cap.direction));
   f.axisymmetric = f.offset < kOffset * cap.radius && f.azimuthal_spread < kSpread;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(gyration_tensor(mesh, v0, v1, com));
   f.flow_class = classify_in_flow(f, rest, std::fabs(eig.eigenvectors()(2, 2)));

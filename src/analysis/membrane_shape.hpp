@@ -47,7 +47,12 @@ struct FlowShape {
   AxialProfile profile;  // along the flow direction through the centroid: front = downstream end
   double lmax = 0;       // extent along z
   double rmax = 0;       // largest distance of a vertex from the capillary axis
-  double ldmp = 0;       // rear dimple depth (profile.dimple_rear)
+  double ldmp = 0;       // rear dimple depth (profile.dimple_rear): lowest crossing minus z_min
+  // the same from the rim's mean height: lowest crossing minus the mean over the 8 azimuthal
+  // sectors of their rear-most vertex (>= 0; 0 with no crossing). Equal to ldmp for a body of
+  // revolution about z; smaller where the rim is tilted or uneven, whose lowest point alone sets
+  // z_min (the paper's parachutes are axisymmetric, so its ldmp is either)
+  double ldmp_rim = 0;
   double offset = 0;     // distance of the centroid from the capillary axis
   // about the z line through the centroid, in 8 azimuthal sectors: the largest of the ranges over
   // the sectors of the lowest and the highest z (over lmax) and of the largest distance from the
