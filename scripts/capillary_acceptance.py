@@ -232,8 +232,7 @@ def observables(r):
     o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
     o["dimple"] = ratio(o["ldmp"], o["lmax"])
     # the dimple from the rim's mean height (docs/physics.md §8); runs before it have none
-    m = j["membrane"].get("ldmp_rim_over_lmax")
-    o["dimple_rim"] = (float(m["value"]), float(m["error"])) if isinstance(m, dict) else None
+    o["dimple_rim"] = value_error(j, "membrane", "ldmp_rim_over_lmax") if "ldmp_rim_over_lmax" in j["membrane"] else None
     return o
 
 

@@ -49,7 +49,8 @@ class InputError(Exception):
 
 
 def read_stage(d):
-    """(t0, warmup, steps, input flow, measured flow (value, error), transit steps, [(step, class)])."""
+    """One run directory: its start step t0, warm-up, steps, input and measured flow, transit
+    Rcap / vm in steps and its samples [(step, shape class)]."""
     try:
         with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
@@ -83,12 +84,16 @@ def read_trajectory(arg):
     t0 = stages[0]["t0"]
     samples = [(step - t0, c) for st in stages for step, c in st["rows"]]
     n = sum(st["warmup"] + st["steps"] for st in stages)
-    w = [st["steps"] for st in stages]
-    measured = sum(st["measured"][0] * x for st, x in zip(stages, w)) / sum(w)
-    error = math.sqrt(sum((st["measured"][1] * x) ** 2 for st, x in zip(stages, w))) / sum(w)
-    transit = sum(st["transit"] * x for st, x in zip(stages, w)) / sum(w)
-    return {"name": arg, "flow": stages[0]["flow"], "measured": (measured, error), "transit": transit,
-            "samples": samples, "end": n, "warmup": stages[0]["warmup"]}
+    return {"name": arg, "flow": stages[0]["flow"], "samples": samples, "end": n,
+            **weighted_flow(stages, [st["steps"] for st in stages])}
+
+
+def weighted_flow(parts, weights):
+    """The measured flow (value, error of independent parts) and the transit, weighted by steps."""
+    w = sum(weights)
+    value = sum(p["measured"][0] * x for p, x in zip(parts, weights)) / w
+    error = math.sqrt(sum((p["measured"][1] * x) ** 2 for p, x in zip(parts, weights))) / w
+    return {"measured": (value, error), "transit": sum(p["transit"] * x for p, x in zip(parts, weights)) / w}
 
 
 def escape(samples, end, from_class, window, keep):
@@ -126,8 +131,7 @@ def escape(samples, end, from_class, window, keep):
 
 
 def log_likelihood(k, events, censored, left):
-    if k <= 0:
-        return 0.0 if not events and not left else -math.inf
+    """ln L(k) for k > 0."""
     ll = len(events) * math.log(k) - k * (sum(events) + sum(censored))
     for w in left:
         ll += math.log(-math.expm1(-k * w))
@@ -210,13 +214,11 @@ def analyse(trajectories, from_class, window, keep):
         left = [t["time"] for t in trs if t["kind"] == "left"]
         k = rate_estimate(events, censored, left)
         w = [t["end"] for t in trs]
-        measured = sum(t["measured"][0] * x for t, x in zip(trs, w)) / sum(w)
-        err = math.sqrt(sum((t["measured"][1] * x) ** 2 for t, x in zip(trs, w))) / sum(w)
-        transit = sum(t["transit"] * x for t, x in zip(trs, w)) / sum(w)
-        groups.append({"flow": flow, "measured": (measured, err), "transit": transit, "trajectories": trs,
-                       "n": len(trs), "escaped": len(events) + len(left), "in_warmup": len(left),
-                       "returns": sum(t["returns"] for t in trs), "observed_steps": sum(w),
-                       "rate_step": k, "rate_transit": tuple(x * transit for x in k)})
+        g = {"flow": flow, **weighted_flow(trs, w)}
+        g.update(trajectories=trs, n=len(trs), escaped=len(events) + len(left), in_warmup=len(left),
+                 returns=sum(t["returns"] for t in trs), observed_steps=sum(w), rate_step=k,
+                 rate_transit=tuple(x * g["transit"] for x in k))
+        groups.append(g)
     return groups
 
 
