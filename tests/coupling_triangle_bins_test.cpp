@@ -7,6 +7,8 @@
 // every bin (sorted: the atomic fill's order is not fixed; in triangle order on Serial).
 #include <gtest/gtest.h>
 #include <algorithm>
+#include <cmath>
+#include <random>
 #include "kernels/coupling/membrane_bounce_back.hpp"
 #include "src/reference/triangle_bins_reference.hpp"
 #include "tests/coupling_fixtures.hpp"
@@ -126,22 +128,38 @@ void check_bins(const Meshes& M, const std::array<Real, 3>& L, Real bin, Real pa
   EXPECT_GT(entries, 2 * M.tri.size()) << where;  // most triangles span several bins
   EXPECT_GT(occupied, size_t(n_bins) / 20) << where;
 
-  // independent of the twin: each of a triangle's six swept vertex positions lies in a bin that
-  // lists it (the positions are inside the padded box, the bins tile the membrane's box)
+  // independent of the twin: each of a triangle's six swept vertex positions, and random points
+  // of their convex hull (the moving triangle never leaves it: every point a particle path can
+  // meet it at), lie in a bin that lists it (the points are inside the padded box, the bins tile
+  // the membrane's box)
   const Real inv_L[3] = {Real(1) / L[0], Real(1) / L[1], Real(1) / L[2]};
-  for (size_t t = 0; t < M.tri.size(); ++t) {
+  auto listed_at = [&](size_t t, const double w[6]) {
     const auto& G = bins.grid_host(tmem(t));
+    int idx[3] = {0, 0, 0};
+    for (int d = 0; d < (columns ? 2 : 3); ++d) {
+      double p = double(bounds(t, d)) - double(G.c[d]);
+      for (int k = 0; k < 6; ++k) p += w[k] * double(shape(t, 3 * k + d));
+      const double rel = p - double(L[d]) * std::floor(p * double(inv_L[d]) + 0.5) + double(G.half[d]);
+      idx[d] = std::min(std::max(int(std::floor(rel * double(G.inv_b))), 0), G.n[d] - 1);
+    }
+    const int b = G.base + (idx[2] * G.n[1] + idx[1]) * G.n[0] + idx[0];
+    for (int j = offset(b); j < offset(b + 1); ++j)
+      if (member(j) == int(t)) return true;
+    return false;
+  };
+  std::mt19937_64 gen(11);
+  std::exponential_distribution<double> expo(1.0);
+  for (size_t t = 0; t < M.tri.size(); ++t) {
     for (int k = 0; k < 6; ++k) {
-      int idx[3] = {0, 0, 0};
-      for (int d = 0; d < (columns ? 2 : 3); ++d) {
-        const double p = double(bounds(t, d)) + double(shape(t, 3 * k + d)) - double(G.c[d]);
-        const double rel = p - double(L[d]) * std::floor(p * double(inv_L[d]) + 0.5) + double(G.half[d]);
-        idx[d] = std::min(std::max(int(std::floor(rel * double(G.inv_b))), 0), G.n[d] - 1);
-      }
-      const int b = G.base + (idx[2] * G.n[1] + idx[1]) * G.n[0] + idx[0];
-      bool listed = false;
-      for (int j = offset(b); j < offset(b + 1); ++j) listed = listed || member(j) == int(t);
-      ASSERT_TRUE(listed) << where << " triangle " << t << " vertex position " << k << " not in its bin " << b;
+      double w[6] = {0, 0, 0, 0, 0, 0};
+      w[k] = 1;
+      ASSERT_TRUE(listed_at(t, w)) << where << " triangle " << t << " vertex position " << k << " not in its bin";
+    }
+    for (int q = 0; q < 16; ++q) {
+      double w[6], sum = 0;  // uniform on the simplex of weights
+      for (double& x : w) sum += (x = expo(gen));
+      for (double& x : w) x /= sum;
+      ASSERT_TRUE(listed_at(t, w)) << where << " triangle " << t << ": a point of its swept hull not in its bin";
     }
   }
 }
