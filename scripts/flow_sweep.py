@@ -17,10 +17,15 @@ the trajectories a stochastic transition needs (scripts/escape_times.py OUT/NAME
 into the new flow, not sampled) and --steps sampled steps. The table gives per stage the
 measured vm tau / Rcap, the shape classes over the samples, lmax / (2 rmax), ldmp / lmax, the
 azimuthal spread, HT/HD, dP_ves / vm (block-averaged errors from summary.json) and the leaks.
+With two or more seeds an ensemble table follows: per flow the mean over the seeds' runs and its
+standard error from their scatter (the paper's error bars come from three or four independent
+runs), beside the mean block error of one run, and the seeds' shape classes.
 Exit status: 0 done, 2 a stage is missing or unfinished (--check-only), 3 a run failed.
 """
 import argparse
+import collections
 import concurrent.futures
+import math
 import os
 import sys
 
@@ -65,6 +70,41 @@ def table(runs):
     return 2 if missing else 0
 
 
+ENSEMBLE = (("vm tau/Rcap", "vm_tau_over_Rcap"), ("lmax/(2rmax)", "aspect"), ("ldmp/lmax", "dimple"),
+            ("ldmp/lmax from the rim", "dimple_rim"), ("spread", "spread"), ("HT/HD", "HT_over_HD"),
+            ("dP/vm", "dP_over_vm"))
+
+
+def mean_sem(xs):
+    """Mean and standard error of the mean of independent values (at least two)."""
+    m = sum(xs) / len(xs)
+    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs))
+
+
+def ensemble(sweeps, flows):
+    """Per flow, the seeds' finished stages as independent runs: mean +- standard error of their
+    values, [the mean block error of one run]."""
+    print("\nensemble over seeds: mean +- standard error of the seeds' values [mean block error of one run]")
+    for k, v in enumerate(flows):
+        obs = []
+        for runs in sweeps:
+            try:
+                obs.append(acc.observables(runs[k]))
+            except acc.MissingKey:
+                pass
+        if len(obs) < 2:
+            print(f"vm tau/Rcap {v:g}: {len(obs)} finished seed(s), no ensemble")
+            continue
+        parts = []
+        for label, key in ENSEMBLE:
+            vals = [o[key] for o in obs if o.get(key)]
+            if len(vals) >= 2:
+                m, e = mean_sem([x for x, _ in vals])
+                parts.append(f"{label} {acc.fmt((m, e))} [{sum(b for _, b in vals) / len(vals):.2g}]")
+        classes = ", ".join(f"{c} {n}" for c, n in collections.Counter(o["shape_class"] for o in obs).most_common())
+        print(f"vm tau/Rcap {v:g}, {len(obs)} seeds: " + "; ".join(parts) + f"; classes {classes}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "mpcflow"))
@@ -97,7 +137,10 @@ def main():
             st = max(pool.map(lambda runs: run_sweep(args, runs), sweeps))
         if st:
             return st
-    return max(table(runs) for runs in sweeps)
+    st = max(table(runs) for runs in sweeps)
+    if len(sweeps) > 1:
+        ensemble(sweeps, args.flows)
+    return st
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ scene, then a two-stage sweep from its end state; each stage must start from the
 checkpoint at its own flow, a rerun must skip the finished stages, and the table must list both.
 Usage: flow_sweep_test.py MPCFLOW_EXE"""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -11,6 +12,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SWEEP = os.path.join(HERE, "..", "scripts", "flow_sweep.py")
+sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
+import flow_sweep  # noqa: E402  (mean_sem)
 SHORT = ["--set", "run.sample_every=5", "--set", "run.blocks=2"]
 
 
@@ -49,8 +52,19 @@ def main(exe):
                 series.append(f.read())
         assert series[0] != series[1], "two seeds gave the same trajectory"
         assert sum(line.startswith("m-s") for line in both.stdout.splitlines()) == 2, both.stdout
+        # the ensemble line: the mean of the two seeds' measured vm tau / Rcap and its standard
+        # error |a - b| / 2 (two values: s = |a - b| / sqrt 2, s / sqrt 2)
+        vm = []
+        for seed in (3, 4):
+            with open(os.path.join(tmp, f"m-s{seed}-v100", "summary.json")) as f:
+                vm.append(json.load(f)["capillary"]["vm_tau_over_Rcap"]["value"])
+        line = [x for x in both.stdout.splitlines() if x.startswith("vm tau/Rcap 100, 2 seeds:")]
+        assert len(line) == 1, both.stdout
+        assert f"vm tau/Rcap {(vm[0] + vm[1]) / 2:.3g} +- {abs(vm[0] - vm[1]) / 2:.2g}" in line[0], (vm, line[0])
         bad = subprocess.run(seeds + ["--set", "run.seed=9"], capture_output=True, text=True)
         assert bad.returncode != 0 and "--seeds" in bad.stderr, bad.stderr
+    m, e = flow_sweep.mean_sem([1.0, 2.0, 6.0])  # mean 3, s^2 = (4 + 1 + 9) / 2 = 7
+    assert abs(m - 3.0) < 1e-12 and abs(e - math.sqrt(7.0 / 3.0)) < 1e-12, (m, e)
     print("flow_sweep: ok")
 
 
