@@ -27,6 +27,7 @@ import collections
 import concurrent.futures
 import math
 import os
+import statistics
 import sys
 
 import capillary_acceptance as acc  # run_in_turn (progress relay, resume), observables, fmt
@@ -53,21 +54,25 @@ def run_sweep(args, runs):
 
 
 def table(runs):
+    """Prints one sweep's stages; returns the exit status and each stage's observables (None where
+    missing)."""
     print("\nstage              vm tau/Rcap       lmax/(2rmax)     ldmp/lmax        spread           HT/HD"
           "            dP/vm          leaks, classes")
-    missing = 0
+    missing, observed = 0, []
     for r in runs:
         try:
             o = acc.observables(r)
         except acc.MissingKey as e:
             print(f"{r['name']:18s} {e}")
             missing += 1
+            observed.append(None)
             continue
+        observed.append(o)
         classes = ", ".join(f"{k} {v:.2f}" for k, v in sorted(o["fractions"].items(), key=lambda kv: -kv[1]))
         print(f"{r['name']:18s} {acc.fmt(o['vm_tau_over_Rcap']):17s} {acc.fmt(o['aspect']):16s} {acc.fmt(o['dimple']):16s} "
               f"{acc.fmt(o['spread']):16s} {acc.fmt(o['HT_over_HD']):16s} {acc.fmt(o['dP_over_vm']):14s} "
               f"{o['leak_count']:.0f}/{o['leak_bounces']:.3g}, {classes}{acc.fmt_rim(o)}")
-    return 2 if missing else 0
+    return (2 if missing else 0), observed
 
 
 ENSEMBLE = (("vm tau/Rcap", "vm_tau_over_Rcap"), ("lmax/(2rmax)", "aspect"), ("ldmp/lmax", "dimple"),
@@ -77,21 +82,15 @@ ENSEMBLE = (("vm tau/Rcap", "vm_tau_over_Rcap"), ("lmax/(2rmax)", "aspect"), ("l
 
 def mean_sem(xs):
     """Mean and standard error of the mean of independent values (at least two)."""
-    m = sum(xs) / len(xs)
-    return m, math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs))
+    return statistics.fmean(xs), statistics.stdev(xs) / math.sqrt(len(xs))
 
 
-def ensemble(sweeps, flows):
-    """Per flow, the seeds' finished stages as independent runs: mean +- standard error of their
-    values, [the mean block error of one run]."""
+def ensemble(observed, flows):
+    """Per flow, the seeds' finished stages (observed: per seed, per stage, from table) as
+    independent runs: mean +- standard error of their values, [the mean block error of one run]."""
     print("\nensemble over seeds: mean +- standard error of the seeds' values [mean block error of one run]")
     for k, v in enumerate(flows):
-        obs = []
-        for runs in sweeps:
-            try:
-                obs.append(acc.observables(runs[k]))
-            except acc.MissingKey:
-                pass
+        obs = [stages[k] for stages in observed if stages[k] is not None]
         if len(obs) < 2:
             print(f"vm tau/Rcap {v:g}: {len(obs)} finished seed(s), no ensemble")
             continue
@@ -137,10 +136,10 @@ def main():
             st = max(pool.map(lambda runs: run_sweep(args, runs), sweeps))
         if st:
             return st
-    st = max(table(runs) for runs in sweeps)
+    tables = [table(runs) for runs in sweeps]
     if len(sweeps) > 1:
-        ensemble(sweeps, args.flows)
-    return st
+        ensemble([observed for _, observed in tables], args.flows)
+    return max(st for st, _ in tables)
 
 
 if __name__ == "__main__":
