@@ -26,6 +26,7 @@
 #include "kernels/coupling/flip_veto.hpp"
 #include "kernels/coupling/leak_check.hpp"
 #include "kernels/coupling/membrane_bounce_back.hpp"
+#include "kernels/coupling/overlap_membrane.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
 #include "kernels/coupling/vertex_wall.hpp"
 #include "kernels/membrane/topology_rebuild.hpp"
@@ -177,6 +178,44 @@ template <class Real> void BM_BounceBack(benchmark::State& state) {
       KOKKOS_LAMBDA(const int i, int& n) { n += mb.near(load3(x, i), load3(v, i), wall, h, g); }, near);
   state.counters["near_fraction"] = double(near) / double(c.s.size());
 }
+// The same step as the pipeline runs it with two or more threads (overlap_membrane.hpp): the
+// far particles' stream beside the bins' build (Serial), then the marked ones with the count,
+// then the impulses. Compare with BounceBack + TriangleBins (the sequence).
+template <class Real> void BM_BounceBackBeside(benchmark::State& state) {
+  if constexpr (!solvent::host_backend<Exec>::value) {
+    state.SkipWithError("host backends only");
+  } else {
+    CellInCapillary<Real> c;
+    uint32_t k = 0;
+    int hits = 0;
+    coupling::MembraneReach<Real, Exec> reach;
+    auto mb = c.mb;
+    const auto far = [&](Vec3<Real> s) {
+      coupling::build_reach(Small(), reach, mb.m.x0, c.vertex_offset, coupling::box_of(c.grid),
+                            Real(real_run().p->max_move_per_step()), mb.p.push, Real(0.5));
+      coupling::stream_far_beside(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, reach, s, c.grid, c.s.cells, [&] {
+        coupling::bin_triangles(Small(), mb.m.bins, mb.m.tri, mb.m.x0, mb.m.x1, c.membrane_id, 1,
+                                coupling::box_of(c.grid), Real(0.5), mb.p.push, false);
+      });
+    };
+    timed_loop(state, c.s.size(), [&] { c.restore(); }, [&] {
+      const auto s = solvent::grid_shift<Real>(1u, k++, Real(1));
+      far(s);
+      coupling::stream_marked_and_count(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, mb, s, c.grid, c.s.cells);
+      hits += coupling::apply_bounce_impulses(Small(), mb.hits, mb.m.tri, c.vertex_v, Real(10)).hits;
+    });
+    state.counters["hits_per_step"] = double(hits) / double(state.iterations());
+    // the particles in the membrane's reach, which phase 2 streams
+    c.restore();
+    far(solvent::grid_shift<Real>(1u, 0u, Real(1)));
+    const auto cell = c.s.cells.cell;
+    int marked = 0;
+    Kokkos::parallel_reduce(
+        "bench::marked", Kokkos::RangePolicy<Exec>(0, c.s.size()), [=](const int i, int& n) { n += cell(i) < 0; },
+        marked);
+    state.counters["marked_fraction"] = double(marked) / double(c.s.size());
+  }
+}
 template <class Real> void BM_TriangleBins(benchmark::State& state) {
   CellInCapillary<Real> c;
   auto m = c.mb.m;
@@ -297,6 +336,7 @@ void BM_SolventStepSameScene(benchmark::State& state) {
 template <class Real> void register_all(const char* precision) {
   const std::pair<const char*, void (*)(benchmark::State&)> kernels[] = {
       {"StreamCount", BM_StreamCount<Real>},   {"BounceBack", BM_BounceBack<Real>},
+      {"BounceBackBeside", BM_BounceBackBeside<Real>},
       {"TriangleBins", BM_TriangleBins<Real>}, {"MovingTriangle", BM_MovingTriangle<Real>},
       {"Collision", BM_Collision<Real>},
       {"VertexCollision", BM_VertexCollision<Real>}, {"LeakCheck", BM_LeakCheck<Real>},

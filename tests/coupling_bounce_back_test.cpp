@@ -1,8 +1,10 @@
 // Bounce-back on moving triangles (kernels/coupling/membrane_bounce_back.hpp) against the
-// all-pairs reference on random input, on Serial and OpenMP, float and double; momentum
-// conservation; Serial vs OpenMP bitwise.
+// all-pairs reference on random input, on Serial and OpenMP, float and double, in its three
+// launch forms (segmented, fused with the count, overlapped with the membrane's work:
+// overlap_membrane.hpp); momentum conservation; Serial vs OpenMP and fused vs overlapped bitwise.
 #include <gtest/gtest.h>
 #include "kernels/coupling/membrane_bounce_back.hpp"
+#include "kernels/coupling/overlap_membrane.hpp"
 #include "tests/coupling_fixtures.hpp"
 
 using namespace mpcflow;
@@ -16,33 +18,74 @@ namespace {
 template <class Real> struct Outcome {
   reference::Particles<Real> p;
   std::vector<std::array<double, 3>> vertex_v;
+  std::vector<int> cell;  // each particle's cell after the step (fused and overlapped forms)
+  int marked = -1;        // overlapped: particles in the membranes' reach, left to phase 2
   int hits = 0, multi = 0, capped = 0, lost = 0, escaped = 0;
 };
+
+// segmented: stream_bounce_back alone; fused: with the count; overlapped: the far particles'
+// stream beside a side task that builds the bins, then the rest with the count (the coupled
+// pipeline's form on host backends with two or more threads).
+enum class Form { segmented, fused, overlapped };
+const char* name(Form f) { return f == Form::segmented ? "segmented" : f == Form::fused ? "fused" : "overlapped"; }
+
+// The largest displacement of a vertex along any axis from x0 to x1: the reach's max_move.
+double max_move(const reference::SurfaceSpec& surf) {
+  double m = 0;
+  for (size_t i = 0; i < surf.x0.size(); ++i)
+    for (int d = 0; d < 3; ++d) m = std::max(m, std::fabs(surf.x1[i][d] - surf.x0[i][d]));
+  return m;
+}
 
 template <class Real, class Exec, class Wall>
 Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall, const reference::BoxSpec<Real>& box,
                          const reference::SurfaceSpec& surf, const std::vector<std::array<double, 3>>& vertex_v,
-                         Real h, Real g, Real vertex_mass, bool fused) {
+                         Real h, Real g, Real vertex_mass, Form form) {
   const Grid<Real> grid = grid_of(box);
   coupling::MovingSurface<Real, Exec> m;
   m.tri = triangles_view<Exec>(surf.tri);
   m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
   m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
-  bin_surface(m.bins, m.tri, m.x0, m.x1, vertex_membranes<Exec>(surf), grid, coupling::BounceParams<Real>::defaults(Real(1)).push);
-  const coupling::MembraneBounce<Real, Exec, Wall> mb{m, coupling::BounceParams<Real>::defaults(Real(1)),
-                                                       coupling::HitBuffer<Real, Exec>(8 * int(surf.tri.size()))};
+  const Real push = coupling::BounceParams<Real>::defaults(Real(1)).push;
+  const auto membrane = vertex_membranes<Exec>(surf);
+  if (form != Form::overlapped) bin_surface(m.bins, m.tri, m.x0, m.x1, membrane, grid, push);
+  coupling::MembraneBounce<Real, Exec, Wall> mb{m, coupling::BounceParams<Real>::defaults(Real(1)),
+                                                 coupling::HitBuffer<Real, Exec>(8 * int(surf.tri.size()))};
   auto x = to_view<Real, Exec>(in.r, "x");
   auto v = to_view<Real, Exec>(in.v, "v");
   auto vv = to_view<Real, Exec>(as_real<Real>(vertex_v), "vertex_v");
   const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
   Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
-  if (fused) {
-    solvent::CellList<Exec> cl(int(in.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
-    coupling::stream_bounce_back_and_count(Exec(), x, v, wall, sp, escaped, mb, solvent::grid_shift<Real>(3u, 1u, box.a), grid, cl);
-  } else {
-    coupling::stream_bounce_back(Exec(), x, v, wall, sp, escaped, mb);
-  }
   Outcome<Real> out;
+  const auto shift = solvent::grid_shift<Real>(3u, 1u, box.a);
+  solvent::CellList<Exec> cl(int(in.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
+  if (form == Form::segmented) {
+    coupling::stream_bounce_back(Exec(), x, v, wall, sp, escaped, mb);
+  } else if (form == Form::fused) {
+    coupling::stream_bounce_back_and_count(Exec(), x, v, wall, sp, escaped, mb, shift, grid, cl);
+  } else if constexpr (solvent::host_backend<Exec>::value) {
+    coupling::MembraneReach<Real, Exec> reach;
+    const auto offset = sphere_vertex_offsets<Exec>(surf);
+    coupling::build_reach(Exec(), reach, m.x0, offset, coupling::box_of(grid), Real(max_move(surf)), push,
+                          Real(0.5) * grid.a);
+    coupling::stream_far_beside(Exec(), x, v, wall, sp, escaped, reach, shift, grid, cl, [&] {
+      // on Serial, as the pipeline's side task: a launch on the team from inside it would nest
+      coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane, 2, coupling::box_of(grid),
+                              Real(0.5) * grid.a, push, false);
+      mb.m.bins = m.bins;  // the bins' views, (re)allocated by the build
+    });
+    EXPECT_EQ(coupling::reach_excess(Exec(), reach, m.x1, membrane), Real(0));
+    Kokkos::parallel_reduce(
+        Kokkos::RangePolicy<Exec>(0, int(in.r.size())), [&](const int i, int& k) { k += cl.cell(i) < 0; },
+        out.marked);
+    coupling::stream_marked_and_count(Exec(), x, v, wall, sp, escaped, mb, shift, grid, cl);
+  } else {
+    ADD_FAILURE() << "the overlapped form runs on host backends only";
+  }
+  if (form != Form::segmented) {
+    auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+    out.cell.assign(c.data(), c.data() + in.r.size());
+  }
   out.lost = coupling::apply_bounce_impulses(Exec(), mb.hits, m.tri, vv, vertex_mass).lost;
   auto stats = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), mb.hits.stats);
   out.hits = stats(0);
@@ -60,6 +103,11 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
 // double, 2e-5 in float (also for velocities, of order 1-5). Ambiguity band of the reference: a
 // decision within it of a tie (edge of a triangle, two roots, wall vs membrane) may go either
 // way in the other arithmetic: 1e-7 in double, 1e-3 in float, ~100x the kernel's error.
+template <class Exec> std::vector<Form> forms() {
+  if (solvent::host_backend<Exec>::value) return {Form::segmented, Form::fused, Form::overlapped};
+  return {Form::segmented, Form::fused};
+}
+
 template <class Real> double tol() { return sizeof(Real) == 4 ? 2e-5 : 1e-11; }
 template <class Real> double ambiguity() { return sizeof(Real) == 4 ? 1e-3 : 1e-7; }
 
@@ -92,8 +140,8 @@ void check_against_reference(const reference::BoxSpec<Real>& box, const referenc
   const auto c = reference::bounce_back_reference(ref, spec, box, surf, vv_ref, bs);
   EXPECT_GE(c.hits, min_hits);
   EXPECT_GE(c.multi, min_multi);
-  for (const bool fused : {false, true}) {
-    const auto k = run_kernel<Real, Exec>(p, wall, box, surf, vv0, h, g, Real(Mv), fused);
+  for (const Form form : forms<Exec>()) {
+    const auto k = run_kernel<Real, Exec>(p, wall, box, surf, vv0, h, g, Real(Mv), form);
     EXPECT_EQ(k.hits, c.hits);
     EXPECT_EQ(k.multi, c.multi);
     EXPECT_EQ(k.capped, c.capped);
@@ -104,7 +152,7 @@ void check_against_reference(const reference::BoxSpec<Real>& box, const referenc
         // a position may wrap on one side of L and not on the other
         const double L = box.a * (d == 0 ? box.nx : d == 1 ? box.ny : box.nz);
         const double dx = std::remainder(double(k.p.r[i][d]) - double(ref.r[i][d]), L);
-        ASSERT_LT(std::fabs(dx), tol<Real>() * 10) << "particle " << i << " dim " << d << " fused " << fused;
+        ASSERT_LT(std::fabs(dx), tol<Real>() * 10) << "particle " << i << " dim " << d << " " << name(form);
         ASSERT_NEAR(k.p.v[i][d], ref.v[i][d], tol<Real>() * 10) << "particle " << i << " dim " << d;
       }
     for (size_t j = 0; j < vv_ref.size(); ++j)
@@ -141,7 +189,7 @@ TYPED_TEST(BounceBack, ConservesMomentum) {
   const auto p = random_particles<Real>(20000, box, reference::WallSpec<Real>{}, 17u, 2.0);
   const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
   const Real h = Real(0.1), g = Real(0.3);
-  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, h, g, Real(10), true);
+  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, h, g, Real(10), Form::fused);
   ASSERT_GT(k.hits, 300);
   for (int d = 0; d < 3; ++d) {
     double before = 0, after = 0, scale = 0;
@@ -164,9 +212,9 @@ TYPED_TEST(BounceBack, SerialEqualsDefaultBitwise) {
   const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
   const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 3u, 3.0);
   const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
-  const auto a = run_kernel<Real, Kokkos::Serial>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3), Real(10), true);
+  const auto a = run_kernel<Real, Kokkos::Serial>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3), Real(10), Form::fused);
   const auto b = run_kernel<Real, typename TypeParam::Exec>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3),
-                                                            Real(10), true);
+                                                            Real(10), Form::fused);
   ASSERT_GT(a.hits, 500);
   EXPECT_EQ(a.hits, b.hits);
   EXPECT_EQ(a.p.r, b.p.r);
@@ -186,7 +234,7 @@ TYPED_TEST(BounceBack, KeepsEveryParticleOnItsSide) {
   at_start.x1 = surf.x0;
   const auto p = random_particles<Real>(20000, box, reference::WallSpec<Real>{}, 31u, 2.0, 0.2);
   const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0, 0, 0});
-  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, Real(0.2), Real(0.3), Real(10), true);
+  const auto k = run_kernel<Real, Exec>(p, walls::NoWall<Real>{}, box, surf, vv0, Real(0.2), Real(0.3), Real(10), Form::fused);
   ASSERT_GT(k.hits, 600);
   const auto before = reference::label_reference(p.r, at_start, box);
   const auto after = reference::label_reference(k.p.r, surf, box);
@@ -197,4 +245,81 @@ TYPED_TEST(BounceBack, KeepsEveryParticleOnItsSide) {
   }
   EXPECT_EQ(changed, 0);
   EXPECT_GT(inside, 1000);
+}
+
+// The overlapped form (the far particles streamed beside the bins' build, the rest after it)
+// gives the fused pass's particles, cells, hits and vertex velocities bit for bit, in a cylinder
+// with two spheres near the wall (wall and membrane events in one step; the spheres' reach
+// boxes, ~5 a wide, hold less than half of the particles, the rest streams in phase 1).
+TYPED_TEST(BounceBack, OverlappedEqualsFusedBitwise) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  if constexpr (!solvent::host_backend<Exec>::value) GTEST_SKIP() << "host backends only";
+  const auto box = cylinder_box<Real>();
+  const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
+  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 3u, 3.0);
+  const std::vector<std::array<double, 3>> vv0(surf.x0.size(), {0.1, 0, -0.1});
+  const auto a = run_kernel<Real, Exec>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3), Real(10), Form::fused);
+  const auto b =
+      run_kernel<Real, Exec>(p, cylinder_wall<Real>(), box, surf, vv0, Real(0.1), Real(0.3), Real(10), Form::overlapped);
+  ASSERT_GT(a.hits, 500);
+  EXPECT_GT(b.marked, 2 * a.hits);  // both phases stream a share
+  EXPECT_LT(b.marked, int(p.r.size()) / 2);
+  EXPECT_EQ(a.hits, b.hits);
+  EXPECT_EQ(a.multi, b.multi);
+  EXPECT_EQ(a.cell, b.cell);
+  EXPECT_EQ(a.p.r, b.p.r);
+  EXPECT_EQ(a.p.v, b.p.v);
+  EXPECT_EQ(a.vertex_v, b.vertex_v);
+}
+
+// The side task's exception reaches the caller after the launch, with the far particles streamed.
+TYPED_TEST(BounceBack, OverlappedRethrowsTheSideTasksError) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  if constexpr (!solvent::host_backend<Exec>::value) {
+    GTEST_SKIP() << "host backends only";
+  } else {
+    const auto box = slit_box<Real>();
+    const auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
+    const auto p = random_particles<Real>(5000, box, reference::WallSpec<Real>{}, 7u, 1.0);
+    const Grid<Real> grid = grid_of(box);
+    auto x = to_view<Real, Exec>(p.r, "x");
+    auto v = to_view<Real, Exec>(p.v, "v");
+    const auto x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
+    coupling::MembraneReach<Real, Exec> reach;
+    coupling::build_reach(Exec(), reach, x0, sphere_vertex_offsets<Exec>(surf), coupling::box_of(grid), Real(0.1),
+                          Real(1e-3), Real(0.5));
+    Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+    solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
+    const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
+    EXPECT_THROW(coupling::stream_far_beside(Exec(), x, v, walls::NoWall<Real>{}, sp, escaped, reach,
+                                             solvent::grid_shift<Real>(3u, 1u, box.a), grid, cl,
+                                             [] { throw std::runtime_error("membrane unstable"); }),
+                 std::runtime_error);
+  }
+}
+
+// The reach's premise check: with max_move 0.1, the vertex of largest y moved by 0.3 along y
+// lies 0.2 beyond box(x0) + max_move (any other vertex moved within it: 0).
+TYPED_TEST(BounceBack, ReachExcessFindsTheVertexBeyond) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = slit_box<Real>();
+  auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.0, 0.0, 0.0}, 5u);
+  const Grid<Real> grid = grid_of(box);
+  const auto offset = sphere_vertex_offsets<Exec>(surf);
+  const auto membrane = vertex_membranes<Exec>(surf);
+  coupling::MembraneReach<Real, Exec> reach;
+  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), offset, coupling::box_of(grid),
+                        Real(0.1), Real(1e-3), Real(0.5));
+  size_t top = 0;
+  for (size_t i = 0; i < surf.x0.size(); ++i)
+    if (surf.x0[i][1] > surf.x0[top][1]) top = i;
+  auto x1 = surf.x0;
+  x1[top ^ 1][0] += 0.05;  // a neighbour's move within max_move
+  EXPECT_EQ(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane), Real(0));
+  x1[top][1] += 0.3;
+  EXPECT_NEAR(double(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane)), 0.2,
+              1e-5);
 }

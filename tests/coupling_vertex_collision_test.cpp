@@ -2,8 +2,10 @@
 // twin (src/reference/vertex_collision_reference.cpp) on random input: the vertices' cell list
 // exactly (same wrap and cell arithmetic in Real), the collision to a tolerance (the twin sums in
 // double, the kernel in Real, as the solvent collision test); conservation without thermostat;
-// equipartition with it.
+// equipartition with it; the collision split around a side task (overlap_membrane.hpp) equals
+// the single launch bit for bit.
 #include <gtest/gtest.h>
+#include "kernels/coupling/overlap_membrane.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
 #include "kernels/observables/cell_temperature.hpp"
 #include "src/reference/vertex_collision_reference.hpp"
@@ -202,4 +204,59 @@ TYPED_TEST(VertexCollision, EquipartitionWithThermostat) {
   }
   EXPECT_NEAR(sum / (samples * 500.0), 1.0, 0.03);
   EXPECT_NEAR(sum_solvent / (samples * 10000.0), 1.0, 0.01);
+}
+
+// The collision in two phases, the cells without vertices beside a side task, then the cells
+// that hold vertices (srd_collision_beside, as the coupled pipeline runs it on host backends),
+// gives srd_collision's solvent and vertex velocities bit for bit, with the thermostat and the
+// cylinder's virtual particles; occupied_cells lists exactly the cells with vertices, in order.
+TYPED_TEST(VertexCollision, BesideEqualsSingleLaunchBitwise) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  if constexpr (!solvent::host_backend<Exec>::value) {
+    GTEST_SKIP() << "host backends only";
+  } else {
+    const auto box = cylinder_box<Real>();
+    const auto spec = cylinder_spec<Real>();
+    const auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 15u, 1.0, 0.3);
+    const auto vert = random_vertices<Real>(600, box, spec, 16u);
+    const auto g = grid_of(box);
+    const auto s = solvent::grid_shift<Real>(3u, 4u, box.a);
+    const double alpha = 130.0 * M_PI / 180.0;
+    const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), 10, true, 3u, 4u};
+    using Members = coupling::VertexMembers<Real, Exec>;
+    std::vector<std::vector<std::array<Real, 3>>> out;
+    for (const bool beside : {false, true}) {
+      auto x = to_view<Real, Exec>(p.r, "x");
+      auto v = to_view<Real, Exec>(p.v, "v");
+      auto vv = to_view<Real, Exec>(vert.v, "vv");
+      solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
+      solvent::build_cell_list(Exec(), x, s, g, cl);
+      solvent::CellList<Exec> vcl(int(vert.r.size()), g.n_cells(), 0);
+      coupling::build_vertex_cell_list(Exec(), to_view<Real, Exec>(vert.r, "vx"), s, g, vcl);
+      if (!beside) {
+        solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), x, v, cl, s, g, cylinder_wall<Real>(), cp,
+                                                                       Members(vv, vcl, Real(10)));
+      } else {
+        Kokkos::View<int*, typename Exec::memory_space> occupied;
+        const int n_occupied = coupling::occupied_cells<Exec, Exec>(vcl, occupied);
+        auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vcl.offset);
+        std::vector<int> expect, got(occupied.data(), occupied.data() + n_occupied);
+        for (int c = 0; c < g.n_cells(); ++c)
+          if (off(c + 1) > off(c)) expect.push_back(c);
+        EXPECT_EQ(got, expect);
+        ASSERT_GT(n_occupied, 300);
+        bool ran = false;
+        const solvent::CellCollision<Real, walls::CylinderWall<Real>, true, Exec, Members> collide{
+            x, v, cl.offset, cl.members, s, g, cylinder_wall<Real>(), cp, Members(vv, vcl, Real(10))};
+        coupling::srd_collision_beside(Exec(), collide, g.n_cells(), occupied, n_occupied, [&] { ran = true; });
+        EXPECT_TRUE(ran);
+      }
+      out.push_back(from_view(v));
+      out.push_back(from_view(vv));
+    }
+    EXPECT_EQ(out[0], out[2]);
+    EXPECT_EQ(out[1], out[3]);
+    EXPECT_NE(out[1], vert.v);
+  }
 }

@@ -86,13 +86,22 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   // r -> r + d touches an occupied bin; if the chord leaves the wall, the reflected flight
   // (speed at most |u| + |g| h) anywhere within (|u| + |g| h) h of r does.
   KOKKOS_FORCEINLINE_FUNCTION bool near(Vec3<Real> r, Vec3<Real> u, const Wall& wall, Real h, Real g) const {
+    Vec3<Real> c, half;
+    query_box(r, u, wall, h, g, c, half);
+    return m.bins.near(c, half);
+  }
+  // The box (centre c, half extent) that near() looks up.
+  KOKKOS_FORCEINLINE_FUNCTION static void query_box(Vec3<Real> r, Vec3<Real> u, const Wall& wall, Real h, Real g,
+                                                    Vec3<Real>& c, Vec3<Real>& half) {
     const Vec3<Real> d{u.x * h, u.y * h, (u.z + Real(0.5) * g * h) * h};
     if (walls::has_wall<Wall>::value && !wall.inside(r + d)) {
       const Real reach = (norm(u) + math::fabs(g) * h) * h;
-      return m.bins.near(r, Vec3<Real>{reach, reach, reach});
+      c = r;
+      half = Vec3<Real>{reach, reach, reach};
+      return;
     }
-    const Vec3<Real> half{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
-    return m.bins.near(r + Real(0.5) * d, half);
+    c = r + Real(0.5) * d;
+    half = Vec3<Real>{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
   }
 
   // One particle's step of length h under gravity g along z, with wall and membrane.

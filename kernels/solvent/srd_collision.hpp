@@ -100,96 +100,106 @@ struct NoExtraMembers {
   template <class Real> KOKKOS_INLINE_FUNCTION Real mass() const { return Real(0); }
 };
 
+// One cell's collision (the kernel's work item): a copyable functor, so that a launch can hand
+// out the cells as it needs (srd_collision, and the coupled pipeline's overlapped launch).
+template <class Real, class Wall, bool Thermostat, class Exec, class Extra = NoExtraMembers> struct CellCollision {
+  Vec3View<Real, Exec> x, v;
+  Kokkos::View<int*, typename Exec::memory_space> offset, members;
+  Vec3<Real> shift;
+  Grid<Real> g;
+  Wall wall;
+  CollisionParams<Real> p;
+  Extra extra;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int c) const {
+    const int b = offset(c), e = offset(c + 1), n = e - b;
+    const int xb = extra.begin(c), xe = extra.end(c), n_all = n + (xe - xb);
+    if (n_all == 0) return;
+    Vec3<Real> sum{0, 0, 0};
+    Real sum2 = Real(0);
+    for (int j = b; j < e; ++j) {
+      const Vec3<Real> w = load3(v, members(j));
+      sum += w;
+      sum2 += norm2(w);
+    }
+    // momentum, mass and sum of m |v|^2 of all real members (solvent mass 1)
+    Vec3<Real> p_all = sum;
+    Real mass = Real(n);
+    if constexpr (Extra::active) {
+      const Real M = extra.template mass<Real>();
+      for (int j = xb; j < xe; ++j) {
+        const Vec3<Real> w = extra.template velocity<Real>(j);
+        p_all += M * w;
+        sum2 += M * norm2(w);
+        mass += M;
+      }
+    }
+    const Vec3<Real> u = (Real(1) / mass) * p_all;
+    Vec3<Real> vcm = u;
+    if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(cell_corner(c, shift, g), g.a)) {
+      const int nv = p.n_fill - n;
+      Vec3<Real> pv{0, 0, 0};
+      int nm = 0;
+      if (p.mirror && nv >= n) {
+        // every member is mirrored: their images sum to -sum, no depths needed
+        pv = -sum;
+        nm = n;
+      } else if (p.mirror) {
+        // the M - n < n members nearest the wall, in order of depth (ties by index)
+        Real last_d = Real(-1);
+        int last_i = -1;
+        for (; nm < nv && nm < n; ++nm) {
+          Real best_d = Real(1e30);
+          int best_i = -1;
+          for (int j = b; j < e; ++j) {
+            const int i = members(j);
+            const Real d = wall.depth(load3(x, i));
+            const bool after = d > last_d || (d == last_d && i > last_i);
+            if (after && (d < best_d || (d == best_d && i < best_i))) { best_d = d; best_i = i; }
+          }
+          pv -= load3(v, best_i);
+          last_d = best_d;
+          last_i = best_i;
+        }
+      }
+      ItemRng<Real> vr(p.seed, RngPurpose::virtual_particles, p.step, uint32_t(c));
+      const Real sd = math::sqrt(Real(nv - nm) * p.kT);
+      pv += Vec3<Real>{sd * vr.normal(), sd * vr.normal(), sd * vr.normal()};
+      vcm = (Real(1) / (Extra::active ? mass + Real(nv) : Real(p.n_fill))) * (p_all + pv);
+    }
+    if (n_all == 1 && !(walls::has_wall<Wall>::value)) return;
+    ItemRng<Real> rng(p.seed, RngPurpose::collision, p.step, uint32_t(c));
+    const Vec3<Real> axis = rng.unit_vector();
+    const Mat3<Real> rot = rotation(axis, p.cos_a, p.sin_a, Real(1));
+    const Vec3<Real> u_new = vcm + rot * (u - vcm);
+    Real scale = Real(1);
+    if (Thermostat && n_all >= 2) {
+      // relative kinetic energy about u, one pass: (sum m |v|^2 - M |u|^2) / 2
+      const double e_rel = 0.5 * (double(sum2) - double(mass) * double(norm2(u)));
+      const double target = p.kT * gamma_variate(1.5 * (n_all - 1), rng);
+      if (e_rel > 0.0) scale = Real(math::sqrt(target / e_rel));
+    }
+    const Mat3<Real> m = rotation(axis, p.cos_a, p.sin_a, scale);
+    for (int j = b; j < e; ++j) {
+      const int i = members(j);
+      store3(v, i, u_new + m * (load3(v, i) - u));
+    }
+    if constexpr (Extra::active)
+      for (int j = xb; j < xe; ++j) extra.set_velocity(j, u_new + m * (extra.template velocity<Real>(j) - u));
+  }
+};
+
 template <class Real, class Wall, bool Thermostat, class Exec, class Extra = NoExtraMembers>
 void srd_collision(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v, const CellList<Exec>& cl,
                    Vec3<Real> shift, const Grid<Real>& grid, const Wall& wall,
                    const CollisionParams<Real>& params, const Extra& extra = Extra{}) {
-  auto offset = cl.offset;
-  auto members = cl.members;
-  const CollisionParams<Real> p = params;
-  const Grid<Real> g = grid;
+  const CellCollision<Real, Wall, Thermostat, Exec, Extra> collide{x, v, cl.offset, cl.members, shift, grid, wall, params, extra};
   // Cells handed out in runs of 256 as threads free up (dynamic schedule; ignored on a device):
   // the cells are independent and their random numbers are keyed by cell and step, so the
   // outcome does not depend on which thread takes which; on the 2-vCPU test machine one thread
   // runs ~1.4x slower than the other (bench/RESULTS.md), and a static split waits for it.
   Kokkos::parallel_for(
       MPCFLOW_LABEL("solvent::srd_collision"),
-      Kokkos::RangePolicy<Exec, Kokkos::Schedule<Kokkos::Dynamic>>(exec, 0, cl.n_cells(), Kokkos::ChunkSize(256)),
-      KOKKOS_LAMBDA(const int c) {
-        const int b = offset(c), e = offset(c + 1), n = e - b;
-        const int xb = extra.begin(c), xe = extra.end(c), n_all = n + (xe - xb);
-        if (n_all == 0) return;
-        Vec3<Real> sum{0, 0, 0};
-        Real sum2 = Real(0);
-        for (int j = b; j < e; ++j) {
-          const Vec3<Real> w = load3(v, members(j));
-          sum += w;
-          sum2 += norm2(w);
-        }
-        // momentum, mass and sum of m |v|^2 of all real members (solvent mass 1)
-        Vec3<Real> p_all = sum;
-        Real mass = Real(n);
-        if constexpr (Extra::active) {
-          const Real M = extra.template mass<Real>();
-          for (int j = xb; j < xe; ++j) {
-            const Vec3<Real> w = extra.template velocity<Real>(j);
-            p_all += M * w;
-            sum2 += M * norm2(w);
-            mass += M;
-          }
-        }
-        const Vec3<Real> u = (Real(1) / mass) * p_all;
-        Vec3<Real> vcm = u;
-        if (walls::has_wall<Wall>::value && n < p.n_fill && wall.cuts_cell(cell_corner(c, shift, g), g.a)) {
-          const int nv = p.n_fill - n;
-          Vec3<Real> pv{0, 0, 0};
-          int nm = 0;
-          if (p.mirror && nv >= n) {
-            // every member is mirrored: their images sum to -sum, no depths needed
-            pv = -sum;
-            nm = n;
-          } else if (p.mirror) {
-            // the M - n < n members nearest the wall, in order of depth (ties by index)
-            Real last_d = Real(-1);
-            int last_i = -1;
-            for (; nm < nv && nm < n; ++nm) {
-              Real best_d = Real(1e30);
-              int best_i = -1;
-              for (int j = b; j < e; ++j) {
-                const int i = members(j);
-                const Real d = wall.depth(load3(x, i));
-                const bool after = d > last_d || (d == last_d && i > last_i);
-                if (after && (d < best_d || (d == best_d && i < best_i))) { best_d = d; best_i = i; }
-              }
-              pv -= load3(v, best_i);
-              last_d = best_d;
-              last_i = best_i;
-            }
-          }
-          ItemRng<Real> vr(p.seed, RngPurpose::virtual_particles, p.step, uint32_t(c));
-          const Real sd = math::sqrt(Real(nv - nm) * p.kT);
-          pv += Vec3<Real>{sd * vr.normal(), sd * vr.normal(), sd * vr.normal()};
-          vcm = (Real(1) / (Extra::active ? mass + Real(nv) : Real(p.n_fill))) * (p_all + pv);
-        }
-        if (n_all == 1 && !(walls::has_wall<Wall>::value)) return;
-        ItemRng<Real> rng(p.seed, RngPurpose::collision, p.step, uint32_t(c));
-        const Vec3<Real> axis = rng.unit_vector();
-        const Mat3<Real> rot = rotation(axis, p.cos_a, p.sin_a, Real(1));
-        const Vec3<Real> u_new = vcm + rot * (u - vcm);
-        Real scale = Real(1);
-        if (Thermostat && n_all >= 2) {
-          // relative kinetic energy about u, one pass: (sum m |v|^2 - M |u|^2) / 2
-          const double e_rel = 0.5 * (double(sum2) - double(mass) * double(norm2(u)));
-          const double target = p.kT * gamma_variate(1.5 * (n_all - 1), rng);
-          if (e_rel > 0.0) scale = Real(math::sqrt(target / e_rel));
-        }
-        const Mat3<Real> m = rotation(axis, p.cos_a, p.sin_a, scale);
-        for (int j = b; j < e; ++j) {
-          const int i = members(j);
-          store3(v, i, u_new + m * (load3(v, i) - u));
-        }
-        if constexpr (Extra::active)
-          for (int j = xb; j < xe; ++j) extra.set_velocity(j, u_new + m * (extra.template velocity<Real>(j) - u));
-      });
+      Kokkos::RangePolicy<Exec, Kokkos::Schedule<Kokkos::Dynamic>>(exec, 0, cl.n_cells(), Kokkos::ChunkSize(256)), collide);
 }
 }  // namespace mpcflow::solvent

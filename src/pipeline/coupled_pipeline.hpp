@@ -22,6 +22,7 @@
 #include "kernels/coupling/flip_veto.hpp"
 #include "kernels/coupling/leak_check.hpp"
 #include "kernels/coupling/membrane_bounce_back.hpp"
+#include "kernels/coupling/overlap_membrane.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
 #include "src/io/checkpoint_views.hpp"
 #include "src/io/membrane_snapshots.hpp"
@@ -96,6 +97,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     // labels: inside membrane k or outside (-1), by the point-in-mesh test at the start
     coupling::build_mesh_inside(Small(), inside_, ms_.topo.triangles, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
     coupling::label_particles(Exec(), state_.x, label_, inside_);
+    overlap_ = solvent::host_backend<Exec>::value && Exec().concurrency() > 1 && !s.run.leak_trace;
     if (s.run.leak_trace)
       trace_ = std::make_unique<LeakTrace<Real, Exec, Small>>(
           LeakTraceSetup{s.box.lx, s.box.ly, s.box.lz, s.box.cell, s.solvent.dt, s.solvent.gravity, s.wall.type, s.wall.radius, s.wall.width});
@@ -110,45 +112,39 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       network_pending_ = false;
     }
     try {
-      stage_(0, [&] {
-        dyn_->begin_step(ms_);
-        dyn_->run_substeps(ms_);
-      });
       const auto tri = ms_.topo.triangles;
       bounce_.m.tri = tri;
       bounce_.m.x0 = ms_.x0;
       bounce_.m.x1 = ms_.x;
-      if (trace_) trace_->before_stream(state_.x, state_.v, tri);
-      stage_(1, [&] {
-        coupling::bin_triangles(Small(), bounce_.m.bins, tri, ms_.x0, ms_.x, ms_.membrane_id, ms_.n_membranes(),
-                                coupling::box_of(grid_), Real(0.5) * grid_.a, bounce_.p.push, false);
-        coupling::stream_bounce_back_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
-                                               state_.cells);
-      });
-      stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
-      stage_(3, [&] {
-        const auto b = coupling::apply_bounce_impulses(Small(), bounce_.hits, tri, ms_.v, Real(model_.mass));
-        counts_.bounces += b.hits;
-        if (b.lost > 0)
-          throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(b.hits) +
-                                 " membrane bounces overflowed the hit buffer of " +
-                                 std::to_string(bounce_.hits.capacity()) + " (solvent too fast near the membrane?)");
-      });
-      if (dyn_->flip_due())
-        stage_(4, [&] {
-          const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
-          dyn_->flip_sweep(ms_, veto);
+      if (overlap_) {
+        stream_beside_substeps(exec, step);
+      } else {
+        stage_(0, [&] {
+          dyn_->begin_step(ms_);
+          dyn_->run_substeps(ms_);
         });
-      stage_(5, [&] { dyn_->finish_step(ms_); });
+        if (trace_) trace_->before_stream(state_.x, state_.v, tri);
+        stage_(1, [&] {
+          bin_triangles();
+          coupling::stream_bounce_back_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_,
+                                                 grid_, state_.cells);
+        });
+      }
+      stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
+      collide_.step = step;
+      if (overlap_) {
+        stage_(6, [&] { collide_beside(exec, step); });
+      } else {
+        close_membranes(step, false);
+        stage_(6, [&] {
+          coupling::build_vertex_cell_list(Small(), ms_.x, shift_, grid_, vertex_cells_);
+          solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
+                                                     coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
+        });
+      }
     } catch (const MembraneInstabilityError& e) {
       throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
     }
-    collide_.step = step;
-    stage_(6, [&] {
-      coupling::build_vertex_cell_list(Small(), ms_.x, shift_, grid_, vertex_cells_);
-      solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
-                                                 coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
-    });
     counts_.particle_steps += state_.size();
     if (step % uint32_t(leak_every_) == 0) stage_(7, [&] { leak_check(step); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
@@ -303,7 +299,87 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     return bad;
   }
 
+  // The most a vertex may move in one collision step (n_sub x the substeps' step limit): what
+  // the overlapped stream widens the membranes' reach by.
+  double max_move_per_step() const { return model_.substeps * model_.max_step * model_.bond_length; }
+
   // Stage helpers; public because nvcc's extended (device) lambdas need a public enclosing function.
+  void bin_triangles() {
+    coupling::bin_triangles(Small(), bounce_.m.bins, ms_.topo.triangles, ms_.x0, ms_.x, ms_.membrane_id,
+                            ms_.n_membranes(), coupling::box_of(grid_), Real(0.5) * grid_.a, bounce_.p.push, false);
+  }
+
+  // Host backends with two or more threads (overlap_membrane.hpp): the substeps, the bins and
+  // the vertices' cells on one thread beside the stream of the particles out of the membranes'
+  // reach, then the rest of the stream. Stage membrane_md is the side task's own time, spent
+  // inside stream_bounce_count's (the stages' sum exceeds the step by it).
+  void stream_beside_substeps(const Exec& exec, uint32_t step) {
+    if constexpr (solvent::host_backend<Exec>::value) {  // overlap_ is false elsewhere
+      double md_seconds = 0;
+      stage_(1, [&] {
+        dyn_->begin_step(ms_);
+        const Real max_move = Real(max_move_per_step());
+        coupling::build_reach(Small(), reach_, ms_.x0, ms_.vertex_offset, coupling::box_of(grid_), max_move,
+                              bounce_.p.push, Real(0.5) * grid_.a);
+        coupling::stream_far_beside(exec, state_.x, state_.v, wall_, stream_, escaped_, reach_, shift_, grid_, state_.cells,
+                                    [&] {
+                                      Kokkos::Timer t;
+                                      dyn_->run_substeps(ms_);
+                                      bin_triangles();
+                                      coupling::build_vertex_cell_list(Small(), ms_.x, shift_, grid_, vertex_cells_);
+                                      n_occupied_ = coupling::occupied_cells<Small, Exec>(vertex_cells_, occupied_);
+                                      md_seconds = t.seconds();
+                                    });
+        const Real out = coupling::reach_excess(Small(), reach_, ms_.x, ms_.membrane_id);
+        if (out > Real(0))
+          throw InstabilityError("step " + std::to_string(step) + ": a membrane vertex moved " +
+                                 std::to_string(double(out + max_move)) + " a beyond its start-of-step box in one " +
+                                 "collision step, more than the " + std::to_string(double(max_move)) +
+                                 " a (substeps x membrane step limit) the solvent's stream assumed: the membrane is unstable");
+        coupling::stream_marked_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
+                                          state_.cells);
+      });
+      stage_.add(0, md_seconds);
+    }
+  }
+  // The bounce impulses, the flip sweep and the closing forces (stages 3-5): timed by stage_ in
+  // a sequence of launches, by their own clock when run beside the collision.
+  void close_membranes(uint32_t step, bool beside) {
+    const auto run = [&](int k, auto&& f) {
+      if (!beside) return stage_(k, f);
+      Kokkos::Timer t;
+      f();
+      stage_.add(k, t.seconds());
+    };
+    run(3, [&] {
+      const auto b = coupling::apply_bounce_impulses(Small(), bounce_.hits, ms_.topo.triangles, ms_.v, Real(model_.mass));
+      counts_.bounces += b.hits;
+      if (b.lost > 0)
+        throw InstabilityError("step " + std::to_string(step) + ": " + std::to_string(b.hits) +
+                               " membrane bounces overflowed the hit buffer of " + std::to_string(bounce_.hits.capacity()) +
+                               " (solvent too fast near the membrane?)");
+    });
+    if (dyn_->flip_due())
+      run(4, [&] {
+        const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
+        dyn_->flip_sweep(ms_, veto);
+      });
+    run(5, [&] { dyn_->finish_step(ms_); });
+  }
+
+  // Host backends with two or more threads: the collision of the cells without vertices beside
+  // stages 3-5 (overlap_membrane.hpp), then the cells with vertices.
+  void collide_beside(const Exec& exec, uint32_t step) {
+    if constexpr (solvent::host_backend<Exec>::value) {  // overlap_ is false elsewhere
+      using Members = coupling::VertexMembers<Real, Exec>;
+      const solvent::CellCollision<Real, Wall, Thermo, Exec, Members> collide{
+          state_.x, state_.v, state_.cells.offset, state_.cells.members, shift_, grid_, wall_, collide_,
+          Members(ms_.v, vertex_cells_, Real(model_.mass))};
+      coupling::srd_collision_beside(exec, collide, grid_.n_cells(), occupied_, n_occupied_,
+                                     [&] { close_membranes(step, true); });
+    }
+  }
+
   void leak_check(int64_t step) {
     const Exec exec;
     const auto tri = ms_.topo.triangles;
@@ -391,6 +467,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   bool network_pending_ = false;
   solvent::CellList<Small> vertex_cells_;
   coupling::MembraneBounce<Real, Exec, Wall> bounce_;
+  coupling::MembraneReach<Real, Exec> reach_;
+  bool overlap_ = false;  // stream_beside_substeps, collide_beside
+  View1<int, Exec> occupied_;  // the cells holding vertices (collide_beside)
+  int n_occupied_ = 0;
   coupling::MeshInside<Real, Exec> inside_;
   coupling::TriangleBins<Real, Exec> near_;
   std::unique_ptr<LeakTrace<Real, Exec, Small>> trace_;  // run.leak_trace only

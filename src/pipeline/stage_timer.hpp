@@ -30,6 +30,12 @@ class StageTimer {
     timed_seconds_[k] += t.seconds();
     st.seconds = timed_seconds_[k] * double(st.calls) / double((st.calls + every_ - 1) / every_);
   }
+  // A stage timed by its caller, every call (one that ran beside another stage, on its own thread).
+  void add(int k, double seconds) {
+    ++times_[k].calls;
+    timed_seconds_[k] += seconds;
+    times_[k].seconds = timed_seconds_[k];
+  }
   const std::vector<StageTime>& times() const { return times_; }
 
  private:
