@@ -247,14 +247,29 @@ TYPED_TEST(BounceBack, KeepsEveryParticleOnItsSide) {
   EXPECT_GT(inside, 1000);
 }
 
+// The overlapped form on the host backends, where it runs.
+template <class C> class BounceBackOnHost : public ::testing::Test {};
+TYPED_TEST_SUITE(BounceBackOnHost, HostBackends);
+
+namespace {
+// The reach of the two spheres (vertex halves) of `surf` at x0 in `box`.
+template <class Real, class Exec>
+coupling::MembraneReach<Real, Exec> reach_of(const reference::SurfaceSpec& surf, const reference::BoxSpec<Real>& box,
+                                             Real max_move, Real pad, Real bin) {
+  coupling::MembraneReach<Real, Exec> reach;
+  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), sphere_vertex_offsets<Exec>(surf),
+                        coupling::box_of(grid_of(box)), max_move, pad, bin);
+  return reach;
+}
+}  // namespace
+
 // The overlapped form (the far particles streamed beside the bins' build, the rest after it)
 // gives the fused pass's particles, cells, hits and vertex velocities bit for bit, in a cylinder
 // with two spheres near the wall (wall and membrane events in one step; the spheres' reach
 // boxes, ~5 a wide, hold less than half of the particles, the rest streams in phase 1).
-TYPED_TEST(BounceBack, OverlappedEqualsFusedBitwise) {
+TYPED_TEST(BounceBackOnHost, OverlappedEqualsFusedBitwise) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  if constexpr (!solvent::host_backend<Exec>::value) GTEST_SKIP() << "host backends only";
   const auto box = cylinder_box<Real>();
   const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
   const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 3u, 3.0);
@@ -273,46 +288,69 @@ TYPED_TEST(BounceBack, OverlappedEqualsFusedBitwise) {
   EXPECT_EQ(a.vertex_v, b.vertex_v);
 }
 
-// The side task's exception reaches the caller after the launch, with the far particles streamed.
-TYPED_TEST(BounceBack, OverlappedRethrowsTheSideTasksError) {
+// The particles phase 1 leaves to phase 2 are the twin's (reference::reach_reference): fast
+// particles (sigma 3, h = 0.1, so that many path boxes leave the wall) around two spheres near
+// the cylinder's wall. Ties within 1e-9 (double) or 1e-4 (float) of a reach face are excluded.
+TYPED_TEST(BounceBackOnHost, ReachMatchesTwin) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  if constexpr (!solvent::host_backend<Exec>::value) {
-    GTEST_SKIP() << "host backends only";
-  } else {
-    const auto box = slit_box<Real>();
-    const auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
-    const auto p = random_particles<Real>(5000, box, reference::WallSpec<Real>{}, 7u, 1.0);
-    const Grid<Real> grid = grid_of(box);
-    auto x = to_view<Real, Exec>(p.r, "x");
-    auto v = to_view<Real, Exec>(p.v, "v");
-    const auto x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
-    coupling::MembraneReach<Real, Exec> reach;
-    coupling::build_reach(Exec(), reach, x0, sphere_vertex_offsets<Exec>(surf), coupling::box_of(grid), Real(0.1),
-                          Real(1e-3), Real(0.5));
-    Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
-    solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
-    const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
-    EXPECT_THROW(coupling::stream_far_beside(Exec(), x, v, walls::NoWall<Real>{}, sp, escaped, reach,
-                                             solvent::grid_shift<Real>(3u, 1u, box.a), grid, cl,
-                                             [] { throw std::runtime_error("membrane unstable"); }),
-                 std::runtime_error);
+  const auto box = cylinder_box<Real>();
+  const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
+  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 9u, 3.0);
+  const Real h = Real(0.1), g = Real(0.3), max_move = Real(0.1), pad = Real(1e-3), bin = Real(0.5);
+  const auto reach = reach_of<Real, Exec>(surf, box, max_move, pad, bin);
+  const Grid<Real> grid = grid_of(box);
+  auto x = to_view<Real, Exec>(p.r, "x");
+  auto v = to_view<Real, Exec>(p.v, "v");
+  Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+  solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
+  const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  coupling::stream_far_beside(Exec(), x, v, cylinder_wall<Real>(), sp, escaped, reach, solvent::grid_shift<Real>(3u, 1u, box.a),
+                              grid, cl, [] {});
+  const auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+  const int half = int(surf.x0.size()) / 2;
+  const auto twin = reference::reach_reference(p, cylinder_spec<Real>(), box, surf, {0, half, 2 * half}, double(max_move),
+                                               double(pad), double(bin), double(h), double(g), sizeof(Real) == 4 ? 1e-4 : 1e-9);
+  int marked = 0, ties = 0;
+  for (size_t i = 0; i < p.r.size(); ++i) {
+    marked += twin.in_reach[i];
+    if (twin.ambiguous[i]) { ++ties; continue; }
+    ASSERT_EQ(cell(i) < 0, bool(twin.in_reach[i])) << "particle " << i;
   }
+  EXPECT_GT(marked, 1000);
+  EXPECT_LT(marked, int(p.r.size()) / 2);
+  EXPECT_LT(ties, int(p.r.size()) / 1000);
+}
+
+// The side task's exception reaches the caller after the launch, with the far particles streamed.
+TYPED_TEST(BounceBackOnHost, OverlappedRethrowsTheSideTasksError) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = slit_box<Real>();
+  const auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.03, -0.02, 0.05}, 5u);
+  const auto p = random_particles<Real>(5000, box, reference::WallSpec<Real>{}, 7u, 1.0);
+  const Grid<Real> grid = grid_of(box);
+  auto x = to_view<Real, Exec>(p.r, "x");
+  auto v = to_view<Real, Exec>(p.v, "v");
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.5));
+  Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
+  solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
+  const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
+  EXPECT_THROW(coupling::stream_far_beside(Exec(), x, v, walls::NoWall<Real>{}, sp, escaped, reach,
+                                           solvent::grid_shift<Real>(3u, 1u, box.a), grid, cl,
+                                           [] { throw std::runtime_error("membrane unstable"); }),
+               std::runtime_error);
 }
 
 // The reach's premise check: with max_move 0.1, the vertex of largest y moved by 0.3 along y
 // lies 0.2 beyond box(x0) + max_move (any other vertex moved within it: 0).
-TYPED_TEST(BounceBack, ReachExcessFindsTheVertexBeyond) {
+TYPED_TEST(BounceBackOnHost, ReachExcessFindsTheVertexBeyond) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
   const auto box = slit_box<Real>();
   auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.0, 0.0, 0.0}, 5u);
-  const Grid<Real> grid = grid_of(box);
-  const auto offset = sphere_vertex_offsets<Exec>(surf);
   const auto membrane = vertex_membranes<Exec>(surf);
-  coupling::MembraneReach<Real, Exec> reach;
-  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), offset, coupling::box_of(grid),
-                        Real(0.1), Real(1e-3), Real(0.5));
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.5));
   size_t top = 0;
   for (size_t i = 0; i < surf.x0.size(); ++i)
     if (surf.x0[i][1] > surf.x0[top][1]) top = i;

@@ -209,54 +209,54 @@ TYPED_TEST(VertexCollision, EquipartitionWithThermostat) {
 // The collision in two phases, the cells without vertices beside a side task, then the cells
 // that hold vertices (srd_collision_beside, as the coupled pipeline runs it on host backends),
 // gives srd_collision's solvent and vertex velocities bit for bit, with the thermostat and the
-// cylinder's virtual particles; occupied_cells lists exactly the cells with vertices, in order.
-TYPED_TEST(VertexCollision, BesideEqualsSingleLaunchBitwise) {
+// cylinder's virtual particles; occupied_cells lists exactly the cells that hold vertices in the
+// twin's cell list (reference::vertex_cell_list_reference), in order.
+template <class C> class VertexCollisionOnHost : public ::testing::Test {};
+TYPED_TEST_SUITE(VertexCollisionOnHost, HostBackends);
+TYPED_TEST(VertexCollisionOnHost, BesideEqualsSingleLaunchBitwise) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
-  if constexpr (!solvent::host_backend<Exec>::value) {
-    GTEST_SKIP() << "host backends only";
-  } else {
-    const auto box = cylinder_box<Real>();
-    const auto spec = cylinder_spec<Real>();
-    const auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 15u, 1.0, 0.3);
-    const auto vert = random_vertices<Real>(600, box, spec, 16u);
-    const auto g = grid_of(box);
-    const auto s = solvent::grid_shift<Real>(3u, 4u, box.a);
-    const double alpha = 130.0 * M_PI / 180.0;
-    const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), 10, true, 3u, 4u};
-    using Members = coupling::VertexMembers<Real, Exec>;
-    std::vector<std::vector<std::array<Real, 3>>> out;
-    for (const bool beside : {false, true}) {
-      auto x = to_view<Real, Exec>(p.r, "x");
-      auto v = to_view<Real, Exec>(p.v, "v");
-      auto vv = to_view<Real, Exec>(vert.v, "vv");
-      solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
-      solvent::build_cell_list(Exec(), x, s, g, cl);
-      solvent::CellList<Exec> vcl(int(vert.r.size()), g.n_cells(), 0);
-      coupling::build_vertex_cell_list(Exec(), to_view<Real, Exec>(vert.r, "vx"), s, g, vcl);
-      if (!beside) {
-        solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), x, v, cl, s, g, cylinder_wall<Real>(), cp,
-                                                                       Members(vv, vcl, Real(10)));
-      } else {
-        Kokkos::View<int*, typename Exec::memory_space> occupied;
-        const int n_occupied = coupling::occupied_cells<Exec, Exec>(vcl, occupied);
-        auto off = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), vcl.offset);
-        std::vector<int> expect, got(occupied.data(), occupied.data() + n_occupied);
-        for (int c = 0; c < g.n_cells(); ++c)
-          if (off(c + 1) > off(c)) expect.push_back(c);
-        EXPECT_EQ(got, expect);
-        ASSERT_GT(n_occupied, 300);
-        bool ran = false;
-        const solvent::CellCollision<Real, walls::CylinderWall<Real>, true, Exec, Members> collide{
-            x, v, cl.offset, cl.members, s, g, cylinder_wall<Real>(), cp, Members(vv, vcl, Real(10))};
-        coupling::srd_collision_beside(Exec(), collide, g.n_cells(), occupied, n_occupied, [&] { ran = true; });
-        EXPECT_TRUE(ran);
-      }
-      out.push_back(from_view(v));
-      out.push_back(from_view(vv));
+  const auto box = cylinder_box<Real>();
+  const auto spec = cylinder_spec<Real>();
+  const auto p = random_particles<Real>(box.nx * box.ny * box.nz * 5, box, spec, 15u, 1.0, 0.3);
+  const auto vert = random_vertices<Real>(600, box, spec, 16u);
+  const auto g = grid_of(box);
+  const auto s = solvent::grid_shift<Real>(3u, 4u, box.a);
+  const double alpha = 130.0 * M_PI / 180.0;
+  const solvent::CollisionParams<Real> cp{Real(std::cos(alpha)), Real(std::sin(alpha)), Real(1.0), 10, true, 3u, 4u};
+  using Members = coupling::VertexMembers<Real, Exec>;
+  std::vector<std::vector<std::array<Real, 3>>> out;
+  for (const bool beside : {false, true}) {
+    auto x = to_view<Real, Exec>(p.r, "x");
+    auto v = to_view<Real, Exec>(p.v, "v");
+    auto vv = to_view<Real, Exec>(vert.v, "vv");
+    solvent::CellList<Exec> cl(int(p.r.size()), g.n_cells(), solvent::default_chunks<Exec>());
+    solvent::build_cell_list(Exec(), x, s, g, cl);
+    solvent::CellList<Exec> vcl(int(vert.r.size()), g.n_cells(), 0);
+    coupling::build_vertex_cell_list(Exec(), to_view<Real, Exec>(vert.r, "vx"), s, g, vcl);
+    if (!beside) {
+      solvent::srd_collision<Real, walls::CylinderWall<Real>, true>(Exec(), x, v, cl, s, g, cylinder_wall<Real>(), cp,
+                                                                     Members(vv, vcl, Real(10)));
+    } else {
+      Kokkos::View<int*, typename Exec::memory_space> occupied;
+      const int n_occupied = coupling::occupied_cells<Exec, Exec>(vcl, occupied);
+      std::vector<int> cell_ref, expect, got(occupied.data(), occupied.data() + n_occupied);
+      std::vector<std::vector<int>> members_ref;
+      reference::vertex_cell_list_reference(vert.r, arr(s), box, cell_ref, members_ref);
+      for (int c = 0; c < g.n_cells(); ++c)
+        if (!members_ref[c].empty()) expect.push_back(c);
+      EXPECT_EQ(got, expect);
+      ASSERT_GT(n_occupied, 300);
+      bool ran = false;
+      const solvent::CellCollision<Real, walls::CylinderWall<Real>, true, Exec, Members> collide{
+          x, v, cl.offset, cl.members, s, g, cylinder_wall<Real>(), cp, Members(vv, vcl, Real(10))};
+      coupling::srd_collision_beside(Exec(), collide, g.n_cells(), occupied, n_occupied, [&] { ran = true; });
+      EXPECT_TRUE(ran);
     }
-    EXPECT_EQ(out[0], out[2]);
-    EXPECT_EQ(out[1], out[3]);
-    EXPECT_NE(out[1], vert.v);
+    out.push_back(from_view(v));
+    out.push_back(from_view(vv));
   }
+  EXPECT_EQ(out[0], out[2]);
+  EXPECT_EQ(out[1], out[3]);
+  EXPECT_NE(out[1], vert.v);
 }

@@ -16,6 +16,9 @@ template <class R, class E> struct Config {
 };
 using Backends = ::testing::Types<Config<double, Kokkos::Serial>, Config<double, Kokkos::DefaultExecutionSpace>,
                                   Config<float, Kokkos::Serial>, Config<float, Kokkos::DefaultExecutionSpace>>;
+// The host backends (the kernels that run a host task beside a launch: overlap_membrane.hpp).
+using HostBackends = ::testing::Types<Config<double, Kokkos::Serial>, Config<double, Kokkos::DefaultHostExecutionSpace>,
+                                      Config<float, Kokkos::DefaultHostExecutionSpace>>;
 
 // Cylinder of radius 5 in an 12 x 12 x 10 box; slit of width 8 in 10 x 10 x 10.
 template <class Real> reference::BoxSpec<Real> cylinder_box() { return {12, 12, 10, Real(1)}; }

@@ -230,6 +230,13 @@ void stream_bounce_back(const Exec& exec, const Vec3View<Real, Exec>& x, const V
       });
 }
 
+// The count pass with a bounce-back stream fused into `op` (hits.stats zeroed first).
+template <class Exec, class Bounce, class Op>
+void count_with_bounce_back(const Exec& exec, int n, const Bounce& mb, solvent::CellList<Exec>& cl, const Op& op) {
+  Kokkos::deep_copy(exec, mb.hits.stats, 0);
+  solvent::count_cells(exec, n, cl, op);
+}
+
 // The same fused with the count pass of the cell sort for the grid shifted by s.
 template <class Real, class Wall, class Exec>
 void stream_bounce_back_and_count(const Exec& exec, const Vec3View<Real, Exec>& x, const Vec3View<Real, Exec>& v,
@@ -237,9 +244,7 @@ void stream_bounce_back_and_count(const Exec& exec, const Vec3View<Real, Exec>& 
                                   const Kokkos::View<int, typename Exec::memory_space>& escaped,
                                   const MembraneBounce<Real, Exec, Wall>& mb, Vec3<Real> s, const Grid<Real>& grid,
                                   solvent::CellList<Exec>& cl) {
-  Kokkos::deep_copy(exec, mb.hits.stats, 0);
-  solvent::count_cells(exec, int(x.extent(0)), cl,
-                       StreamBounceAndBin<Real, Wall, Exec>{{x, v, wall, sp, escaped}, mb, s, grid});
+  count_with_bounce_back(exec, int(x.extent(0)), mb, cl, StreamBounceAndBin<Real, Wall, Exec>{{x, v, wall, sp, escaped}, mb, s, grid});
 }
 
 // Folds the recorded impulses into the vertex velocities in (particle, hit) order: one work item

@@ -40,12 +40,13 @@
 
 namespace mpcflow::coupling {
 template <class Real> struct ReachBox {
-  Vec3<Real> c, inner, half;  // centre, half extent of box(x0) + max_move, + pad and one bin
+  Vec3<Real> c, inner;  // centre, half extent of box(x0) + max_move
 };
 
 template <class Real, class Space> struct MembraneReach {
   Kokkos::View<ReachBox<Real>*, typename Space::memory_space> box;
   Vec3<Real> L{0, 0, 0}, inv_L{0, 0, 0};
+  Real margin = 0;  // the triangles' pad and one bin, beyond inner
   int n = 0;
   // Whether the box of centre p, half extent h (any image) meets some membrane's reach.
   KOKKOS_FORCEINLINE_FUNCTION bool meets(Vec3<Real> p, Vec3<Real> h) const {
@@ -54,7 +55,7 @@ template <class Real, class Space> struct MembraneReach {
       bool in = true;
       for (int d = 2; d >= 0 && in; --d) {  // z first: along the capillary most particles miss there
         const Real x = p[d] - B.c[d];
-        in = math::fabs(x - L[d] * math::floor(x * inv_L[d] + Real(0.5))) <= B.half[d] + h[d];
+        in = math::fabs(x - L[d] * math::floor(x * inv_L[d] + Real(0.5))) <= B.inner[d] + margin + h[d];
       }
       if (in) return true;
     }
@@ -71,6 +72,7 @@ void build_reach(const Run& run, MembraneReach<Real, Space>& reach, const XV& x0
   if (int(reach.box.extent(0)) != nm) reach.box = decltype(reach.box)("coupling::reach", nm);
   reach.L = L;
   reach.inv_L = {Real(1) / L.x, Real(1) / L.y, Real(1) / L.z};
+  reach.margin = pad + bin;
   reach.n = nm;
   const auto box = reach.box;
   Kokkos::parallel_for(
@@ -84,10 +86,7 @@ void build_reach(const Run& run, MembraneReach<Real, Space>& reach, const XV& x0
           }
         ReachBox<Real> B;
         B.c = Real(0.5) * (lo + hi);
-        for (int d = 0; d < 3; ++d) {
-          B.inner[d] = Real(0.5) * (hi[d] - lo[d]) + max_move;
-          B.half[d] = B.inner[d] + pad + bin;
-        }
+        for (int d = 0; d < 3; ++d) B.inner[d] = Real(0.5) * (hi[d] - lo[d]) + max_move;
         box(m) = B;
       });
 }
@@ -184,9 +183,8 @@ void stream_marked_and_count(const Exec& exec, const Vec3View<Real, Exec>& x, co
                              const Kokkos::View<int, typename Exec::memory_space>& escaped,
                              const MembraneBounce<Real, Exec, Wall>& mb, Vec3<Real> s, const Grid<Real>& grid,
                              solvent::CellList<Exec>& cl) {
-  Kokkos::deep_copy(exec, mb.hits.stats, 0);
-  solvent::count_cells(exec, int(x.extent(0)), cl,
-                       StreamMarkedAndBin<Real, Wall, Exec>{{x, v, wall, sp, escaped}, mb, cl.cell, s, grid});
+  count_with_bounce_back(exec, int(x.extent(0)), mb, cl,
+                         StreamMarkedAndBin<Real, Wall, Exec>{{x, v, wall, sp, escaped}, mb, cl.cell, s, grid});
 }
 
 // The cells that hold members of the vertex cell list `cl` (built by build_vertex_cell_list;

@@ -68,4 +68,15 @@ std::vector<int> flip_veto_reference(const std::vector<std::array<int, 4>>& quad
 std::vector<std::array<double, 3>> vertex_wall_reference(const std::vector<std::array<double, 3>>& x,
                                                          const WallSpec<double>& wall, double range, double strength,
                                                          int& outside);
+// Which particles the overlapped stream leaves to its second phase (overlap_membrane.hpp): those
+// whose path box (the box the bounce-back's near test looks up) meets some membrane's reach, the
+// box of its vertices at x0 (vertex ranges vertex_offset) widened by max_move + pad + bin, in
+// any periodic image. In double; a particle within `tie` of a reach face is flagged ambiguous.
+struct ReachClass {
+  std::vector<char> in_reach, ambiguous;
+};
+template <class Real>
+ReachClass reach_reference(const Particles<Real>& p, const WallSpec<Real>& wall, const BoxSpec<Real>& box,
+                           const SurfaceSpec& surface, const std::vector<int>& vertex_offset, double max_move, double pad,
+                           double bin, double h, double g, double tie);
 }  // namespace mpcflow::reference
