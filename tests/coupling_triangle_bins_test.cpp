@@ -137,7 +137,7 @@ void check_bins(const Meshes& M, const std::array<Real, 3>& L, Real bin, Real pa
     const auto& G = bins.grid_host(tmem(t));
     int idx[3] = {0, 0, 0};
     for (int d = 0; d < (columns ? 2 : 3); ++d) {
-      double p = double(bounds(t, d)) - double(G.c[d]);
+      double p = double(bounds(t, d));  // relative to the bin box's centre
       for (int k = 0; k < 6; ++k) p += w[k] * double(shape(t, 3 * k + d));
       const double rel = p - double(L[d]) * std::floor(p * double(inv_L[d]) + 0.5) + double(G.half[d]);
       idx[d] = std::min(std::max(int(std::floor(rel * double(G.inv_b))), 0), G.n[d] - 1);

@@ -4,7 +4,9 @@
 // at the start by a point-in-mesh test; every check interval the particles near a membrane are
 // tested again, and a particle found on the other side of its membrane is put back.
 //
-// Point in mesh: crossing parity of the ray from the point along +z. Triangles are binned into
+// Point in mesh: crossing parity of the ray from the point along z, up (+z) where the point is
+// above its membrane's box centre and down (-z) below it, so the ray meets the fewer triangles of
+// the two; triangles whose padded box lies wholly behind the point are skipped. Triangles are binned into
 // columns along z of width a/2 (triangle_bins.hpp with nz = 1), so a point tests only the few
 // triangles over its column. A triangle is crossed when the point's xy lies in the triangle's xy projection and
 // the triangle's plane is above it there. Watertight on shared edges: the edge functions are 2D
@@ -41,15 +43,16 @@ template <class Real> KOKKOS_INLINE_FUNCTION bool edge_positive(Vec3<Real> u, Ve
   return u.y < w.y || (u.y == w.y && u.x < w.x);
 }
 
-// Whether the ray from the origin along +z crosses the triangle (a, b, c) (offsets from the point).
-template <class Real> KOKKOS_INLINE_FUNCTION bool ray_crosses(Vec3<Real> a, Vec3<Real> b, Vec3<Real> c) {
+// Whether the ray from the origin along +z (up) or -z crosses the triangle (a, b, c) (offsets
+// from the point).
+template <class Real> KOKKOS_INLINE_FUNCTION bool ray_crosses(Vec3<Real> a, Vec3<Real> b, Vec3<Real> c, bool up) {
   const bool sab = edge_positive(a, b), sbc = edge_positive(b, c), sca = edge_positive(c, a);
   if (sab != sbc || sbc != sca) return false;
   const Real eab = a.x * b.y - a.y * b.x, ebc = b.x * c.y - b.y * c.x, eca = c.x * a.y - c.y * a.x;
   const Real D = eab + ebc + eca;
   if (D == Real(0)) return false;  // degenerate projection
   const Real z = (ebc * a.z + eca * b.z + eab * c.z) / D;
-  return z > Real(0);
+  return up ? z > Real(0) : z < Real(0);
 }
 
 // Point-in-mesh test against the triangles at positions x (binned into per-membrane columns).
@@ -59,19 +62,26 @@ template <class Real, class Space> struct MeshInside {
 
   KOKKOS_INLINE_FUNCTION int operator()(Vec3<Real> p) const {
     for (int m = 0; m < columns.n_membranes; ++m) {
-      // the point and the triangles in their images nearest the membrane's box centre
-      const Vec3<Real> cm = columns.grid(m).c, pc = min_image(p - cm, columns.L, columns.inv_L);
+      // the point relative to the membrane's box centre, in the image nearest it (the triangles'
+      // centres are stored so)
+      const Vec3<Real> pc = columns.local(m, p);
       // above or below every triangle: the ray crosses the closed surface an even number of times
       if (math::fabs(pc.z) > columns.grid(m).half.z) continue;
+      // the ray towards the nearer end of the membrane's z extent, where fewer triangles lie; a
+      // triangle wholly behind the point (its padded box) cannot be crossed
+      const bool up = pc.z >= Real(0);
       bool odd = false;
-      columns.for_each_bin(m, p, Vec3<Real>{0, 0, 0}, [&](int c) {
-        for (int k = columns.offset(c); k < columns.offset(c + 1); ++k) {
+      columns.for_each_bin_local(m, pc, Vec3<Real>{0, 0, 0}, [&](int c) {
+        const int k1 = columns.offset(c + 1);
+        for (int k = columns.offset(c); k < k1; ++k) {
           const int t = columns.member(k);
-          const Vec3<Real> tc{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)};
-          const Vec3<Real> dc = min_image(tc - cm, columns.L, columns.inv_L) - pc;
-          if (math::fabs(dc.x) > columns.bounds(t, 3) || math::fabs(dc.y) > columns.bounds(t, 4)) continue;
+          const Vec3<Real> dc = Vec3<Real>{columns.bounds(t, 0), columns.bounds(t, 1), columns.bounds(t, 2)} - pc;
+          const Real ez = columns.bounds(t, 5);
+          if ((math::fabs(dc.x) > columns.bounds(t, 3)) | (math::fabs(dc.y) > columns.bounds(t, 4)) |
+              (up ? dc.z + ez < Real(0) : dc.z - ez > Real(0)))
+            continue;
           const SweptTriangle<Real> s = columns.relative(t, dc);
-          odd = odd != ray_crosses(s.a0, s.b0, s.c0);
+          odd = odd != ray_crosses(s.a0, s.b0, s.c0, up);
         }
       });
       if (odd) return m;
@@ -179,12 +189,12 @@ LeakCount check_leaks(const Exec& exec, const Vec3View<Real, Exec>& x, const Vie
             Real best = Real(1e30);
             int t_best = -1;
             Vec3<Real> q_best{0, 0, 0};
-            const Vec3<Real> one{g.a, g.a, g.a};
-            near.for_each_bin(m, p, one, [&](int b) {
+            const Vec3<Real> one{g.a, g.a, g.a}, pl = near.local(m, p);
+            near.for_each_bin_local(m, pl, one, [&](int b) {
               for (int k = near.offset(b); k < near.offset(b + 1); ++k) {
                 const int t = near.member(k);
                 Vec3<Real> dc;
-                near.overlaps(t, p, one, dc);
+                near.overlaps(t, pl, one, dc);
                 const SweptTriangle<Real> s = near.relative(t, dc);  // at x1: a1, b1, c1
                 const Vec3<Real> qt = closest_on_triangle(s.a1, s.b1, s.c1);
                 const Real d2 = norm2(qt);

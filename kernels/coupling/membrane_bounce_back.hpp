@@ -130,12 +130,14 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
       const Vec3<Real> mid = r + Real(0.5) * d;
       const Real frac = t0 / h;
       const Vec3<Real> margin = half + Vec3<Real>{p.push, p.push, p.push};  // round-off of the boxes
-      for (int mem = 0; mem < m.bins.n_membranes; ++mem)
-        m.bins.for_each_bin(mem, mid, half, [&](int c) {
-          for (int k = m.bins.offset(c); k < m.bins.offset(c + 1); ++k) {
+      for (int mem = 0; mem < m.bins.n_membranes; ++mem) {
+        const Vec3<Real> q = m.bins.local(mem, mid);
+        m.bins.for_each_bin_local(mem, q, half, [&](int c) {
+          const int k1 = m.bins.offset(c + 1);  // read once: the stores below may alias it
+          for (int k = m.bins.offset(c); k < k1; ++k) {
             const int t = m.bins.member(k);
             Vec3<Real> dc;
-            if (!m.bins.overlaps(t, mid, margin, dc)) continue;
+            if (!m.bins.overlaps(t, q, margin, dc)) continue;
             // the path's ends relative to the triangle's centre: -dc -+ d/2
             if (!m.bins.in_slab(t, -dc - Real(0.5) * d, Real(0.5) * d - dc, p.push)) continue;
             const SweptTriangle<Real> st = m.bins.relative(t, dc + Real(0.5) * d);
@@ -158,6 +160,7 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
             }
           }
         });
+      }
       const Real t_hit = s_best * left;
       if (t_best < 0 || t_wall <= t_hit) {
         if (t_wall >= left) {

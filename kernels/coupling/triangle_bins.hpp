@@ -107,9 +107,9 @@ template <class Real> struct BinGrid {
 };
 
 // Bins plus each triangle's swept geometry in one periodic image, computed once per build:
-// centre c and half extent e of its box, its six vertex positions (a0, b0, c0, a1, b1, c1) as
-// offsets from c (a user needs one min-image of c per triangle instead of six gathers), and its
-// plane slab.
+// centre c of its box relative to its membrane's bin-box centre (a user takes one min-image of
+// its point per membrane, local(), and none per triangle), half extent e, its six vertex
+// positions (a0, b0, c0, a1, b1, c1) as offsets from c, and its plane slab.
 template <class Real, class Space> struct TriangleBins {
   using mem = typename Space::memory_space;
   Kokkos::View<BinGrid<Real>*, mem> grid;    // per membrane
@@ -118,7 +118,7 @@ template <class Real, class Space> struct TriangleBins {
   View1<int, Space> member;  // triangle ids grouped by bin
   View1<int, Space> cursor;  // [bins] count / fill scratch
   View1<int, Space> tri_membrane;                            // per triangle
-  Kokkos::View<Real* [6], Kokkos::LayoutRight, mem> bounds;  // c, e
+  Kokkos::View<Real* [6], Kokkos::LayoutRight, mem> bounds;  // c (local), e
   Kokkos::View<Real* [18], Kokkos::LayoutRight, mem> shape;  // vertex offsets from c
   Kokkos::View<Real* [5], Kokkos::LayoutRight, mem> plane;   // unit normal at x1, slab lo, hi (offsets from c)
   Kokkos::View<int, mem> total{"coupling::bin_total"};
@@ -127,11 +127,17 @@ template <class Real, class Space> struct TriangleBins {
   bool columns = false;
 
   KOKKOS_INLINE_FUNCTION bool occupied(int b) const { return offset(b + 1) > offset(b); }
+  // Point p (any image) relative to membrane m's bin-box centre, in the image nearest it.
+  KOKKOS_FORCEINLINE_FUNCTION Vec3<Real> local(int m, Vec3<Real> p) const { return min_image(p - grid(m).c, L, inv_L); }
   // Calls f(bin) for every bin of membrane m that the box of centre p, half extent h (any
   // image) overlaps; columns: the z extent is ignored.
   template <class F> KOKKOS_INLINE_FUNCTION void for_each_bin(int m, Vec3<Real> p, Vec3<Real> h, F&& f) const {
+    for_each_bin_local(m, local(m, p), h, f);
+  }
+  // The same for a centre q relative to the bin-box centre (local()).
+  template <class F> KOKKOS_INLINE_FUNCTION void for_each_bin_local(int m, Vec3<Real> q, Vec3<Real> h, F&& f) const {
     const BinGrid<Real>& G = grid(m);
-    const Vec3<Real> rel = min_image(p - G.c, L, inv_L) + G.half;
+    const Vec3<Real> rel = q + G.half;
     int k0[3], k1[3];
     const int dims = columns ? 2 : 3;
     for (int d = 0; d < dims; ++d) {
@@ -162,12 +168,13 @@ template <class Real, class Space> struct TriangleBins {
       if (meets_box(m, p, h)) for_each_bin(m, p, h, [&](int b) { any = any || occupied(b); });
     return any;
   }
-  // Whether triangle t's box meets the box of centre m, half extent h (any image); dc is then
-  // the triangle's centre relative to m, in the image nearest it.
-  KOKKOS_INLINE_FUNCTION bool overlaps(int t, Vec3<Real> m, Vec3<Real> h, Vec3<Real>& dc) const {
-    dc = min_image(Vec3<Real>{bounds(t, 0), bounds(t, 1), bounds(t, 2)} - m, L, inv_L);
-    return math::fabs(dc.x) <= bounds(t, 3) + h.x && math::fabs(dc.y) <= bounds(t, 4) + h.y &&
-           math::fabs(dc.z) <= bounds(t, 5) + h.z;
+  // Whether triangle t's box meets the box of centre q (relative to the bin-box centre of t's
+  // membrane, local()), half extent h; dc is then the triangle's centre relative to q. One
+  // branch for the three axes: about one candidate in five passes, so a branch per axis mispredicts.
+  KOKKOS_FORCEINLINE_FUNCTION bool overlaps(int t, Vec3<Real> q, Vec3<Real> h, Vec3<Real>& dc) const {
+    dc = Vec3<Real>{bounds(t, 0), bounds(t, 1), bounds(t, 2)} - q;
+    return (math::fabs(dc.x) <= bounds(t, 3) + h.x) & (math::fabs(dc.y) <= bounds(t, 4) + h.y) &
+           (math::fabs(dc.z) <= bounds(t, 5) + h.z);
   }
   // Whether the segment from p to q (offsets from triangle t's centre) may meet the triangle's
   // swept slab widened by pad on each side.
@@ -322,10 +329,14 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   using OneThread = std::is_same<Run, Kokkos::Serial>;
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_zero"), Kokkos::RangePolicy<Run>(run, 0, n_bins), KOKKOS_LAMBDA(const int k) { cursor(k) = 0; });
+  // count: the centres made local first (a membrane's coordinates are continuous and its box
+  // is shorter than half the periodic box, so this difference is the min-image one bit for bit)
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_count"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
+        const Vec3<Real> gc = grid(tmem(t)).c;
+        for (int d = 0; d < 3; ++d) bounds(t, d) -= gc[d];
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
-        B.for_each_bin(tmem(t), c, e, [&](int k) {
+        B.for_each_bin_local(tmem(t), c, e, [&](int k) {
           int& n = cursor(k);
           if constexpr (OneThread::value) ++n;
           else Kokkos::atomic_increment(&n);
@@ -348,7 +359,7 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_fill"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> c{bounds(t, 0), bounds(t, 1), bounds(t, 2)}, e{bounds(t, 3), bounds(t, 4), bounds(t, 5)};
-        B.for_each_bin(tmem(t), c, e, [&](int k) {
+        B.for_each_bin_local(tmem(t), c, e, [&](int k) {
           int& next = cursor(k);
           int at;
           if constexpr (OneThread::value) at = next++;

@@ -9,10 +9,8 @@
 namespace mpcflow::reference {
 namespace {
 template <class Real> using A3 = std::array<Real, 3>;
-// the periodic image of a difference nearest zero, with the division (swept positions) or the
-// precomputed inverse (look-ups), as the kernel
+// the periodic image of a difference nearest zero, as the kernel's swept positions
 template <class Real> Real nearest(Real x, Real L) { return x - L * std::floor(x / L + Real(0.5)); }
-template <class Real> Real nearest_inv(Real x, Real L, Real inv_L) { return x - L * std::floor(x * inv_L + Real(0.5)); }
 template <class Real> A3<Real> minus(const A3<Real>& a, const A3<Real>& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 template <class Real> Real dot3(const A3<Real>& a, const A3<Real>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 }  // namespace
@@ -117,16 +115,17 @@ TriangleBinsReference<Real> triangle_bins_reference(const std::vector<std::array
                                  ", not less than the periodic box (" + std::to_string(double(L[d])) + ")");
     base += G.n[0] * G.n[1] * G.n[2];
   }
-  // every triangle into the bins its padded box overlaps
+  // every triangle's centre relative to its membrane's bin-box centre, then into the bins its
+  // padded box overlaps
   out.bins.assign(base, {});
-  const A3<Real> inv_L{Real(1) / L[0], Real(1) / L[1], Real(1) / L[2]};
   for (size_t t = 0; t < nt; ++t) {
     const auto& G = out.grid[out.tri_membrane[t]];
-    const auto& B = out.bounds[t];
+    auto& B = out.bounds[t];
+    for (int d = 0; d < 3; ++d) B[d] = B[d] - G.c[d];
     int k0[3] = {0, 0, 0}, k1[3] = {0, 0, 0};
     bool none = false;
     for (int d = 0; d < (columns ? 2 : 3); ++d) {
-      const Real r = nearest_inv(B[d] - G.c[d], L[d], inv_L[d]) + G.half[d];
+      const Real r = B[d] + G.half[d];
       const Real first = (r - B[3 + d]) * G.inv_b, last = (r + B[3 + d]) * G.inv_b;
       if (last < Real(0) || first >= Real(G.n[d])) none = true;
       k0[d] = first > Real(0) ? int(first) : 0;

@@ -17,7 +17,7 @@ template <class Real> struct TriangleBinsReference {
   std::vector<MembraneGrid> grid;            // per membrane
   std::vector<std::vector<int>> bins;        // triangles of each bin, ascending
   std::vector<int> tri_membrane;             // per triangle
-  std::vector<std::array<Real, 6>> bounds;   // box centre, half extent + pad
+  std::vector<std::array<Real, 6>> bounds;   // box centre relative to the membrane's grid c, half extent + pad
   std::vector<std::array<Real, 18>> shape;   // a0, b0, c0, a1, b1, c1 as offsets from the box centre
   std::vector<std::array<Real, 5>> plane;    // unit normal at x1, slab lo, hi
 };
