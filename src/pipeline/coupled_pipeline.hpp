@@ -65,7 +65,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         label_("coupling::label", int(s.n_particles())),
         label_spare_("coupling::label2", int(s.n_particles())),
         stage_({"membrane_md", "stream_bounce_count", "cell_sort", "bounce_impulses", "flip_sweep", "membrane_finish",
-                "collision", "leak_check", "reorder", "observables"},
+                "collision", "leak_check", "reorder", "observables", "leak_build"},
                s.run.sync_every > 0 ? s.run.sync_every : default_sync_every<Exec>()) {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
     const int fill = (s.wall.type != "none" && s.wall.virtual_particles != "none") ? int(std::lround(s.solvent.density)) : 0;
@@ -133,7 +133,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
       collide_.step = step;
       if (overlap_) {
-        stage_(6, [&] { collide_beside(exec, step); });
+        stage_(6, [&] { collide_beside(exec, step, leak_due(step)); });
       } else {
         close_membranes(step, false);
         stage_(6, [&] {
@@ -146,7 +146,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
     }
     counts_.particle_steps += state_.size();
-    if (step % uint32_t(leak_every_) == 0) stage_(7, [&] { leak_check(step); });
+    if (leak_due(step)) stage_(7, [&] { leak_check(step, overlap_); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
@@ -368,25 +368,39 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
   // Host backends with two or more threads: the collision of the cells without vertices beside
-  // stages 3-5 (overlap_membrane.hpp), then the cells with vertices.
-  void collide_beside(const Exec& exec, uint32_t step) {
+  // stages 3-5 and, on a leak-check step, the check's serial builds (overlap_membrane.hpp; the
+  // collision reads no position, the builds no velocity), then the cells with vertices.
+  void collide_beside(const Exec& exec, uint32_t step, bool leak_builds) {
     if constexpr (solvent::host_backend<Exec>::value) {  // overlap_ is false elsewhere
       using Members = coupling::VertexMembers<Real, Exec>;
       const solvent::CellCollision<Real, Wall, Thermo, Exec, Members> collide{
           state_.x, state_.v, state_.cells.offset, state_.cells.members, shift_, grid_, wall_, collide_,
           Members(ms_.v, vertex_cells_, Real(model_.mass))};
       coupling::srd_collision_beside(exec, collide, grid_.n_cells(), occupied_, n_occupied_,
-                                     [&] { close_membranes(step, true); });
+                                     [&] {
+                                       close_membranes(step, true);
+                                       if (!leak_builds) return;
+                                       Kokkos::Timer t;
+                                       build_leak_structures();
+                                       stage_.add(10, t.seconds());
+                                     });
     }
   }
 
-  void leak_check(int64_t step) {
-    const Exec exec;
+  bool leak_due(int64_t step) const { return step % leak_every_ == 0; }
+  // The leak check's point-in-mesh columns and near bins at the final positions and bonds (flips
+  // changed the bounce-back's triangles).
+  void build_leak_structures() {
     const auto tri = ms_.topo.triangles;
     coupling::build_mesh_inside(Small(), inside_, tri, ms_.x, ms_.membrane_id, ms_.vertex_offset, grid_);
-    // the bins at the final positions and bonds (flips changed the bounce-back's triangles)
     coupling::bin_triangles(Small(), near_, tri, ms_.x, ms_.x, ms_.membrane_id, ms_.n_membranes(), coupling::box_of(grid_),
                             Real(0.5) * grid_.a, bounce_.p.push, false);
+  }
+  // built: build_leak_structures ran beside the collision.
+  void leak_check(int64_t step, bool built) {
+    const Exec exec;
+    const auto tri = ms_.topo.triangles;
+    if (!built) build_leak_structures();
     if (trace_ && trace_->after_step(step, label_, state_.x, inside_, near_, bounce_.hits, ms_.x0, ms_.x, tri) == 0) return;
     const auto c = coupling::check_leaks(exec, state_.x, label_, state_.cells, shift_, grid_, inside_, near_, bounce_.p.push);
     counts_.leaks += c.wrong;
