@@ -36,6 +36,7 @@ template <class V, class R> KOKKOS_INLINE_FUNCTION void store3(const V& v, int i
 template <class Real> struct Grid {
   int nx, ny, nz;
   Real a;
+  Real inv_a = Real(1) / a;  // for the per-particle cell index: a product, not a division
   KOKKOS_INLINE_FUNCTION int n_cells() const { return nx * ny * nz; }
   KOKKOS_INLINE_FUNCTION Real Lx() const { return a * nx; }
   KOKKOS_INLINE_FUNCTION Real Ly() const { return a * ny; }

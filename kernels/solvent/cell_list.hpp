@@ -18,6 +18,7 @@
 // Traffic per particle: chunked reads r (3 Real), writes cell (int), reads cell, writes members.
 #include "kernels/common/rng.hpp"
 #include <chrono>
+#include <cstddef>
 #include <type_traits>
 #include "kernels/common/types.hpp"
 #include "kernels/solvent/chunk_balance.hpp"
@@ -34,7 +35,7 @@ KOKKOS_INLINE_FUNCTION Vec3<Real> grid_shift(uint64_t seed, uint32_t step, Real 
 // with index ix spans [ix a + s_x, (ix + 1) a + s_x), the last one wrapping around.
 template <class Real>
 KOKKOS_INLINE_FUNCTION int cell_of(Vec3<Real> r, Vec3<Real> s, const Grid<Real>& g) {
-  const Real inv = Real(1) / g.a;
+  const Real inv = g.inv_a;
   int ix = int(math::floor((r.x - s.x) * inv));
   int iy = int(math::floor((r.y - s.y) * inv));
   int iz = int(math::floor((r.z - s.z) * inv));
@@ -109,6 +110,12 @@ template <class Real, class Exec> struct CellOfParticle {
 
 // Chunked count (host backends: plain lambdas, they read the host clock): each chunk zeroes
 // and fills its own count row, and with an adaptive cut times its sub-blocks.
+// A small operation (the solvent's stream or cell index, ~200 B) is copied into the chunk's
+// frame: captured, its parameters live in the closure, which the stores through the views may
+// alias, so the compiler reloads them (and redoes their arithmetic) for every particle
+// (`StreamCount` 1.07 -> 0.83 ms on one thread, bench/RESULTS.md). A large one (the bounce-back's,
+// ~1.5 KB) stays in the closure: copied, it ran ~10% slower (`BounceBack`).
+constexpr std::size_t kChunkCopyLimit = 512;  // bytes
 template <class Exec, class Op> void count_cells_chunked(const Exec& exec, const int n, CellList<Exec>& cl, const Op& op) {
   rebalance_chunks(cl.part, n);
   const int C = cl.n_chunks, nc = cl.n_cells(), S = ChunkPartition::kSub;
@@ -119,19 +126,27 @@ template <class Exec, class Op> void count_cells_chunked(const Exec& exec, const
   const bool timed = cl.part.adaptive && C > 1;  // one chunk: nothing to balance
   using clock = std::chrono::steady_clock;
   Kokkos::parallel_for(MPCFLOW_LABEL("solvent::cell_count"), Kokkos::RangePolicy<Exec>(exec, 0, C), [=](const int k) {
-    for (int c = 0; c < nc; ++c) counts(k, c) = 0;
-    clock::time_point last = timed ? clock::now() : clock::time_point();
-    for (int j = k * S; j < (k + 1) * S; ++j) {
-      for (int i = sub(j); i < sub(j + 1); ++i) {
-        const int c = op(i);
-        cell(i) = c;
-        ++counts(k, c);
+    const auto rows = [&](const Op& o) {
+      for (int c = 0; c < nc; ++c) counts(k, c) = 0;
+      clock::time_point last = timed ? clock::now() : clock::time_point();
+      for (int j = k * S; j < (k + 1) * S; ++j) {
+        for (int i = sub(j); i < sub(j + 1); ++i) {
+          const int c = o(i);
+          cell(i) = c;
+          ++counts(k, c);
+        }
+        if (timed) {
+          const clock::time_point now = clock::now();
+          seconds(j) = std::chrono::duration<double>(now - last).count();
+          last = now;
+        }
       }
-      if (timed) {
-        const clock::time_point now = clock::now();
-        seconds(j) = std::chrono::duration<double>(now - last).count();
-        last = now;
-      }
+    };
+    if constexpr (sizeof(Op) <= kChunkCopyLimit) {
+      const Op local = op;
+      rows(local);
+    } else {
+      rows(op);
     }
   });
   exec.fence();
