@@ -110,11 +110,11 @@ template <class Real, class Exec> struct CellOfParticle {
 
 // Chunked count (host backends: plain lambdas, they read the host clock): each chunk zeroes
 // and fills its own count row, and with an adaptive cut times its sub-blocks.
-// A small operation (the solvent's stream or cell index, ~200 B) is copied into the chunk's
+// A small operation (the solvent's stream 216 B, a cell index 88 B) is copied into the chunk's
 // frame: captured, its parameters live in the closure, which the stores through the views may
 // alias, so the compiler reloads them (and redoes their arithmetic) for every particle
-// (`StreamCount` 1.07 -> 0.83 ms on one thread, bench/RESULTS.md). A large one (the bounce-back's,
-// ~1.5 KB) stays in the closure: copied, it ran ~10% slower (`BounceBack`).
+// (`StreamCount` 1.08 -> 0.81 ms on one thread, bench/RESULTS.md). A large one (the
+// bounce-back's, ~830 B) stays in the closure: copied, it ran ~10% slower (`BounceBack`).
 constexpr std::size_t kChunkCopyLimit = 512;  // bytes
 template <class Exec, class Op> void count_cells_chunked(const Exec& exec, const int n, CellList<Exec>& cl, const Op& op) {
   rebalance_chunks(cl.part, n);
