@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 #include "kernels/walls/cylinder_wall.hpp"
 #include "kernels/walls/no_wall.hpp"
 #include "src/io/run_output.hpp"
@@ -87,13 +89,18 @@ TEST(CoupledPipeline, GravityOnVerticesAddsTheirImpulse) {
   }
 }
 
-// Same seed -> same trajectory on Serial and OpenMP (this binary runs at 1 and 2 threads).
-class CoupledDeterminism : public ::testing::TestWithParam<std::string> {};
+// Same seed -> same trajectory on Serial and OpenMP (this binary runs at 1 and 2 threads; at 2
+// the membranes' serial work runs beside the solvent's launches, the leak check's builds beside
+// the collision every 10 steps): one vesicle in double and float, and a train of two.
+class CoupledDeterminism : public ::testing::TestWithParam<std::vector<std::string>> {};
 TEST_P(CoupledDeterminism, SerialEqualsOpenMP) {
-  const Scene s = load_scene("", {"run.precision=" + GetParam()}, kCapillary);
+  const Scene s = load_scene("", GetParam(), kCapillary);
   mpcflow::testing::expect_serial_equals_default(s, 40);
 }
-INSTANTIATE_TEST_SUITE_P(Precisions, CoupledDeterminism, ::testing::Values("double", "float"));
+INSTANTIATE_TEST_SUITE_P(Cases, CoupledDeterminism,
+                         ::testing::Values(std::vector<std::string>{"run.precision=double"},
+                                           std::vector<std::string>{"run.precision=float"},
+                                           std::vector<std::string>{"run.precision=double", "membrane.count=2"}));
 
 // The bounce-back keeps every particle on its side: the leak check finds nothing, the labels
 // agree with a fresh point-in-mesh test at the end, and as many particles are inside as at the
