@@ -44,23 +44,23 @@ template <class Real> KOKKOS_INLINE_FUNCTION Vec3<Real> min_image(Vec3<Real> d, 
 }
 
 // A triangle's six vertex positions (start and end of the step) as offsets from a reference
-// point `o`, all in one periodic image of the box L: vertex a at the start nearest o, the
-// other five nearest it.
+// point `o`, all in one periodic image of the box L (inv_L = 1 / L: products, not 18 divisions
+// per triangle): vertex a at the start nearest o, the other five nearest it.
 template <class Real> struct SweptTriangle {
   Vec3<Real> a0, b0, c0, a1, b1, c1;
 };
 template <class TriView, class XV, class Real>
 KOKKOS_INLINE_FUNCTION SweptTriangle<Real> swept_triangle(const TriView& tri, const XV& x0, const XV& x1, int t,
-                                                          Vec3<Real> o, Vec3<Real> L) {
+                                                          Vec3<Real> o, Vec3<Real> L, Vec3<Real> inv_L) {
   const int ia = tri(t, 0), ib = tri(t, 1), ic = tri(t, 2);
   const Vec3<Real> A0 = load3(x0, ia);
   SweptTriangle<Real> s;
-  s.a0 = min_image(A0 - o, L);
-  s.b0 = s.a0 + min_image(load3(x0, ib) - A0, L);
-  s.c0 = s.a0 + min_image(load3(x0, ic) - A0, L);
-  s.a1 = s.a0 + min_image(load3(x1, ia) - A0, L);
-  s.b1 = s.a0 + min_image(load3(x1, ib) - A0, L);
-  s.c1 = s.a0 + min_image(load3(x1, ic) - A0, L);
+  s.a0 = min_image(A0 - o, L, inv_L);
+  s.b0 = s.a0 + min_image(load3(x0, ib) - A0, L, inv_L);
+  s.c0 = s.a0 + min_image(load3(x0, ic) - A0, L, inv_L);
+  s.a1 = s.a0 + min_image(load3(x1, ia) - A0, L, inv_L);
+  s.b1 = s.a0 + min_image(load3(x1, ib) - A0, L, inv_L);
+  s.c1 = s.a0 + min_image(load3(x1, ic) - A0, L, inv_L);
   return s;
 }
 
@@ -225,10 +225,11 @@ void bin_triangles(const Run& run, TriangleBins<Real, Space>& bins, const TriVie
   const auto tmem = bins.tri_membrane;
   const auto grid = bins.grid;
   const auto total = bins.total;
+  const Vec3<Real> inv_L = bins.inv_L;
   Kokkos::parallel_for(
       MPCFLOW_LABEL("coupling::bin_geometry"), Kokkos::RangePolicy<Run>(run, 0, nt), KOKKOS_LAMBDA(const int t) {
         const Vec3<Real> o = load3(x0, tri(t, 0));
-        const SweptTriangle<Real> st = swept_triangle(tri, x0, x1, t, o, L);
+        const SweptTriangle<Real> st = swept_triangle(tri, x0, x1, t, o, L, inv_L);
         const Box3<Real> b = bounding_box(st);
         const Vec3<Real> c = Real(0.5) * (b.lo + b.hi), e = Real(0.5) * (b.hi - b.lo), cc = o + c;
         const Vec3<Real> p[6] = {st.a0, st.b0, st.c0, st.a1, st.b1, st.c1};

@@ -9,8 +9,8 @@
 namespace mpcflow::reference {
 namespace {
 template <class Real> using A3 = std::array<Real, 3>;
-// the periodic image of a difference nearest zero, as the kernel's swept positions
-template <class Real> Real nearest(Real x, Real L) { return x - L * std::floor(x / L + Real(0.5)); }
+// the periodic image of a difference nearest zero, with the inverse of L precomputed (as the kernel)
+template <class Real> Real nearest(Real x, Real L, Real inv_L) { return x - L * std::floor(x * inv_L + Real(0.5)); }
 template <class Real> A3<Real> minus(const A3<Real>& a, const A3<Real>& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 template <class Real> Real dot3(const A3<Real>& a, const A3<Real>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 }  // namespace
@@ -27,15 +27,16 @@ TriangleBinsReference<Real> triangle_bins_reference(const std::vector<std::array
   out.shape.resize(nt);
   out.plane.resize(nt);
   out.tri_membrane.resize(nt);
+  const A3<Real> inv_L{Real(1) / L[0], Real(1) / L[1], Real(1) / L[2]};
   for (size_t t = 0; t < nt; ++t) {
     // six positions relative to vertex a at the start: p[0] = a0 = 0, the others nearest it
     const A3<Real>& o = x0[tri[t][0]];
     std::array<A3<Real>, 6> p;
     for (int d = 0; d < 3; ++d) {
-      p[0][d] = nearest(o[d] - o[d], L[d]);
+      p[0][d] = nearest(o[d] - o[d], L[d], inv_L[d]);
       for (int k = 0; k < 3; ++k) {
-        if (k > 0) p[k][d] = p[0][d] + nearest(x0[tri[t][k]][d] - o[d], L[d]);
-        p[3 + k][d] = p[0][d] + nearest(x1[tri[t][k]][d] - o[d], L[d]);
+        if (k > 0) p[k][d] = p[0][d] + nearest(x0[tri[t][k]][d] - o[d], L[d], inv_L[d]);
+        p[3 + k][d] = p[0][d] + nearest(x1[tri[t][k]][d] - o[d], L[d], inv_L[d]);
       }
     }
     A3<Real> lo = p[0], hi = p[0], c;
