@@ -64,10 +64,11 @@ std::map<std::string, std::string> uninterrupted(const Scene& s, Maker make) {
   return outcome(s, loop, *p, "whole");
 }
 
-// Stops after `stop_at` steps on `first`, continues from the checkpoint's bytes on `second`;
-// returns the outcome and (in `state`) the final positions and velocities.
+// Stops after `stop_at` steps on `first`, continues from the checkpoint's bytes on `second`
+// (built from pipeline_scene, as mpcflow run does, if `as_cli`); returns the outcome and (in
+// `state`) the final positions and velocities.
 std::map<std::string, std::string> resumed(const Scene& s, int64_t stop_at, Maker first, Maker second,
-                                           std::vector<double>* state = nullptr) {
+                                           std::vector<double>* state = nullptr, bool as_cli = false) {
   std::string bytes;
   {
     auto p = first(s);
@@ -78,7 +79,7 @@ std::map<std::string, std::string> resumed(const Scene& s, int64_t stop_at, Make
   }
   const io::CheckpointReader r(bytes, "test checkpoint");
   const Scene s2 = checkpoint_scene(r);
-  auto p = second(s2);
+  auto p = second(as_cli ? pipeline_scene(s2, r) : s2);
   RunLoop loop(s2, *p);
   p->load_state(r, true);
   loop.load(r);
@@ -136,4 +137,25 @@ TEST(Resume, CoupledIsBitIdentical) {
     EXPECT_TRUE(whole.count(f)) << f;
   EXPECT_NE(whole.at("summary.json").find("\"capillary\""), std::string::npos);
   check_resume(s, {3, 10, 15, 25});
+}
+
+// A continued coupled run leaves out the membranes' pre-relaxation (pipeline_scene: the
+// checkpoint carries the model's bond length, the state replaces the relaxed start) and still
+// ends with the bytes of the run never stopped. The relaxation is real: the pipelines built
+// with and without it start from different membranes.
+TEST(Resume, CoupledContinuationSkipsThePreRelaxation) {
+  const Scene s = scene(test::tiny_coupled, coupled_run, {"membrane.relax_steps=40"});
+  std::string bytes;
+  {
+    auto p = make_pipeline(s);
+    RunLoop loop(s, *p);
+    EXPECT_FALSE(loop.run([&](int64_t done) { return done == 9; }));
+    bytes = run_checkpoint(s, loop, *p).bytes();
+  }
+  const io::CheckpointReader r(bytes, "test checkpoint");
+  ASSERT_TRUE(r.has("membrane.bond_length"));
+  EXPECT_EQ(pipeline_scene(s, r).membrane.relax_steps, 0);
+  EXPECT_FALSE(make_pipeline(s)->positions_and_velocities() == make_pipeline(pipeline_scene(s, r))->positions_and_velocities());
+  const auto whole = uninterrupted(s, make_pipeline);
+  for (int64_t k : {9, 20}) expect_same(whole, resumed(s, k, make_pipeline, make_pipeline, nullptr, true), k);
 }

@@ -139,6 +139,8 @@ int run_command(RunOptions o) {
     return fail(bad_input, std::string("cannot continue from the checkpoint: ") + e.what());
   }
   const Scene& scene = st.scene;
+  // the scene the pipeline is built from: a checkpoint's state replaces the membranes' start
+  const Scene built = st.checkpoint ? pipeline_scene(scene, *st.checkpoint) : scene;
   try {
     if (st.resume) io::probe_run_directory(o.out);
     else io::prepare_run_directory(o.out, o.overwrite);
@@ -148,14 +150,14 @@ int run_command(RunOptions o) {
     return fail(io_error, e.what());
   }
   if (!o.quiet) {
-    describe(scene, st.resume ? "resuming " : "");
+    describe(built, st.resume ? "resuming " : "");
     for (const auto& w : scene_warnings(scene)) std::cerr << "[mpcflow] warning (" << w.id << "): " << w.message << "\n";
   }
 
   std::unique_ptr<Pipeline> pipeline;
   std::unique_ptr<RunLoop> loop;
   try {
-    pipeline = make_pipeline(scene);
+    pipeline = make_pipeline(built);
     int64_t origin = 0;
     if (st.checkpoint && !st.resume) origin = checkpoint_step(*st.checkpoint);
     loop = std::make_unique<RunLoop>(scene, *pipeline, origin);

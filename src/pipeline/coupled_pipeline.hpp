@@ -253,6 +253,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     io::get_view(r, "solvent.v", state_.v);
     io::get_view(r, "coupling.label", label_);
     load_membrane_state(r, ms_, *dyn_);
+    model_.bond_length = dyn_->model().bond_length;  // the checkpoint's, if it carries one
     network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
     last_step_ = r.scalar<int64_t>("coupling.last_step");
     if (!resume) return;

@@ -46,6 +46,7 @@ void save_membrane_state(io::CheckpointWriter& w, const MembraneState<Real, Spac
   w.put("membrane.ramp_start", c.v_start);
   w.put("membrane.ramp_target", c.v_target);
   w.put_scalar("membrane.k_el", c.k_el);
+  w.put_scalar("membrane.bond_length", c.bond_length);
 }
 
 // Into a state built for the same scene (same vertex and triangle counts; checked).
@@ -68,6 +69,7 @@ void load_membrane_state(const io::CheckpointReader& r, MembraneState<Real, Spac
   c.v_start = r.get<double>("membrane.ramp_start");
   c.v_target = r.get<double>("membrane.ramp_target");
   c.k_el = r.scalar<double>("membrane.k_el");
+  if (r.has("membrane.bond_length")) c.bond_length = r.scalar<double>("membrane.bond_length");
   if (c.spring_network && s.springs.offset.extent(0) == 0)
     throw io::CheckpointError(r.origin() + ": the spring network is on but the checkpoint holds none");
   dyn.restore(c);

@@ -42,7 +42,9 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
   uint32_t substeps_done() const { return integrator_.substeps_done(); }
   int64_t steps_done() const { return step_; }
   // What a checkpoint needs besides the state arrays: the RNG stream counters (substep, sweep,
-  // step), the flip totals, the volume ramp's start values and whether the network is on.
+  // step), the flip totals, the volume ramp's start values, whether the network is on, and the
+  // bond length the potentials scale with (taken from the start mesh: a checkpoint that carries
+  // it needs no start mesh of the same shape; 0 = keep the model's).
   struct Counters {
     uint32_t substep = 0, sweep = 0;
     int64_t step = 0;
@@ -50,12 +52,14 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     std::vector<double> v_start, v_target;
     bool spring_network = false;
     double k_el = 0;
+    double bond_length = 0;
   };
   Counters counters() const {
     return {integrator_.substeps_done(), flips_.sweeps_done(), step_, flips_.total(), ramp_.start(), ramp_.target(),
-            m_.spring_network, m_.k_el};
+            m_.spring_network, m_.k_el, m_.bond_length};
   }
   void restore(const Counters& c) {
+    if (c.bond_length > 0) m_.bond_length = c.bond_length;
     integrator_.restore_substeps(c.substep);
     flips_.restore(c.sweep, c.flips);
     step_ = c.step;

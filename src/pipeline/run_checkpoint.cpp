@@ -41,4 +41,10 @@ Scene checkpoint_scene(const io::CheckpointReader& r) {
 }
 
 int64_t checkpoint_step(const io::CheckpointReader& r) { return r.scalar<int64_t>("run.origin") + r.scalar<int64_t>("run.steps_done"); }
+
+Scene pipeline_scene(const Scene& scene, const io::CheckpointReader& r) {
+  Scene s = scene;
+  if (r.has("membrane.bond_length")) s.membrane.relax_steps = 0;
+  return s;
+}
 }  // namespace mpcflow

@@ -17,4 +17,9 @@ io::CheckpointReader read_run_checkpoint(const std::string& dir, std::string* no
 Scene checkpoint_scene(const io::CheckpointReader& r);
 // The absolute step of the state in a checkpoint (where a run --from it starts).
 int64_t checkpoint_step(const io::CheckpointReader& r);
+// The scene to build the pipeline that loads checkpoint r from (`scene`, the run's): the same
+// with membrane.relax_steps = 0 when r carries the membrane model's bond length, the one thing
+// the pipeline takes from the relaxed start mesh, whose state the checkpoint then replaces
+// (~2 s of pre-relaxation per continued RBC run left out); otherwise `scene`.
+Scene pipeline_scene(const Scene& scene, const io::CheckpointReader& r);
 }  // namespace mpcflow
