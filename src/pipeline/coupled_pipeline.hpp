@@ -370,7 +370,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
 
   // Host backends with two or more threads: the collision of the cells without vertices beside
   // stages 3-5 and, on a leak-check step, the check's serial builds (overlap_membrane.hpp; the
-  // collision reads no position, the builds no velocity), then the cells with vertices.
+  // builds read the vertices' positions and bonds, which the collision leaves alone), then the
+  // cells with vertices.
   void collide_beside(const Exec& exec, uint32_t step, bool leak_builds) {
     if constexpr (solvent::host_backend<Exec>::value) {  // overlap_ is false elsewhere
       using Members = coupling::VertexMembers<Real, Exec>;
