@@ -140,28 +140,24 @@ void stream_far_beside(const Exec& exec, const Vec3View<Real, Exec>& x, const Ve
   constexpr int kBlock = 2048;  // particles per work item: ~10 us, ~80 items per thread
   const int n = int(x.extent(0));
   const solvent::StreamParticle<Real, Wall, Exec> move{x, v, wall, sp, escaped};
-  const auto cell = cl.cell;
-  const Grid<Real> g = grid;
   using Bounce = MembraneBounce<Real, Exec, Wall>;
   run_beside(exec, MPCFLOW_LABEL("coupling::stream_far"), (n + kBlock - 1) / kBlock, side, [&](const int block) {
     // local copies: the captures are references, which the stores below might alias, so the
     // compiler would reload them (and redo 1 / a) for every particle
     const auto M = move;
     const auto R = reach;
-    const auto C = cell;
-    const Wall W = wall;
-    const Real h = sp.h, gz = sp.g;
+    const auto C = cl.cell;
     const Vec3<Real> S = s;
-    const Grid<Real> G = g;
+    const Grid<Real> G = grid;
     const int b = block * kBlock, e = b + kBlock < n ? b + kBlock : n;
     for (int i = b; i < e; ++i) {
       Vec3<Real> r = load3(M.x, i), u = load3(M.v, i), c, half;
-      Bounce::query_box(r, u, W, h, gz, c, half);
+      Bounce::query_box(r, u, M.wall, M.p.h, M.p.g, c, half);
       if (R.meets(c, half)) {
         C(i) = -1;
         continue;
       }
-      solvent::stream_one(r, u, W, h, gz);
+      solvent::stream_one(r, u, M.wall, M.p.h, M.p.g);
       C(i) = solvent::cell_of(M.store(i, r, u), S, G);
     }
   });

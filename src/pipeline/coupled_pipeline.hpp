@@ -146,7 +146,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
     }
     counts_.particle_steps += state_.size();
-    if (leak_due(step)) stage_(7, [&] { leak_check(step, overlap_); });
+    if (leak_due(step)) stage_(7, [&] { leak_check(step); });
     if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
@@ -398,11 +398,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     coupling::bin_triangles(Small(), near_, tri, ms_.x, ms_.x, ms_.membrane_id, ms_.n_membranes(), coupling::box_of(grid_),
                             Real(0.5) * grid_.a, bounce_.p.push, false);
   }
-  // built: build_leak_structures ran beside the collision.
-  void leak_check(int64_t step, bool built) {
+  void leak_check(int64_t step) {
     const Exec exec;
     const auto tri = ms_.topo.triangles;
-    if (!built) build_leak_structures();
+    if (!overlap_) build_leak_structures();  // overlapped: built beside the collision
     if (trace_ && trace_->after_step(step, label_, state_.x, inside_, near_, bounce_.hits, ms_.x0, ms_.x, tri) == 0) return;
     const auto c = coupling::check_leaks(exec, state_.x, label_, state_.cells, shift_, grid_, inside_, near_, bounce_.p.push);
     counts_.leaks += c.wrong;
