@@ -8,7 +8,8 @@
 // The forces are computed in the membrane force pass (cell_forces.hpp); this file keeps
 //   membrane_volume: one thread per membrane, a serial sum over its triangles in index order
 //                    (deterministic for any thread count); reads 9 reals per triangle; for the
-//                    flip sweep and the volume ramp, which need V between force passes.
+//                    volume ramp, which needs V before the first force pass (the flip sweep
+//                    sums V in its own launch, bond_flip.hpp, in the same order).
 #include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {

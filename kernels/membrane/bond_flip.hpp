@@ -16,18 +16,27 @@
 // inside the tetrahedron abcd, which the flip would move through the membrane).
 // dU = bending (vertices a, b, c, d with old and new rings) + tether attraction (new minus old
 // bond; repulsion acts on all pairs and is unchanged) + area (two triangles) + volume.
-// Kernels:
-//   flip_priority: one thread per bond, one Philox block; writes one uint32.
-//   flip_winner:   one thread per vertex; the priorities of its 2 deg quad-incident bonds
-//                  (ring_edge, tri_edge); writes one int64.
-//   flip_attempt:  one thread per bond; reads 4 winners, the 4 rings and ~40 positions for a
-//                  proposed bond; on acceptance writes 2 triangles, 4 rings, 5 edges, and marks
-//                  the membrane's forces stale; counts into 4 ints (atomics).
+// Kernel: one launch, a league over membranes with one team per membrane (as the force pass,
+// cell_forces.hpp; on a CPU one thread per cell, or a few for fewer cells than threads), in three
+// passes separated by two team barriers (a sweep of five launches and a count reset cost ~4.5 us
+// of fork and join each at 2 threads, more than the work of a 500-vertex cell, bench/RESULTS.md):
+//   priority: per bond one Philox block, writes one uint32; per triangle its volume term
+//             (9 reals read, 1 written), summed after the barrier by every thread in triangle
+//             order (V the same for any team size);
+//   winner:   per vertex the priorities of its 2 deg quad-incident bonds (ring_edge, tri_edge);
+//             writes one int64;
+//   attempt:  per bond; reads 4 winners, the 4 rings and ~40 positions for a proposed bond; on
+//             acceptance writes 2 triangles, 4 rings, 5 edges, and marks the membrane's forces
+//             stale; counts into its membrane's 4 ints (atomics), summed on the host.
+// A membrane's bonds are the contiguous range [3 T0/2, 3 T1/2) of its triangles [T0, T1): bonds
+// are numbered by vertex (topology_rebuild.hpp), a closed surface has 3T/2 of them, and a flip
+// keeps a bond's id.
 #include <cstdint>
 #include <type_traits>
 #include <utility>
 #include "kernels/common/rng.hpp"
 #include "kernels/membrane/bending_force.hpp"
+#include "kernels/membrane/membrane_team.hpp"
 #include "kernels/membrane/tether_force.hpp"
 
 namespace mpcflow::membrane {
@@ -125,126 +134,173 @@ template <class V> KOKKOS_INLINE_FUNCTION bool flip_vetoed(const V& veto, int e,
   else return veto(a, b, c, d);
 }
 
-template <class Space> struct FlipScratch {
+template <class Real, class Space> struct FlipScratch {
   View1<uint32_t, Space> priority;  // per edge
   View1<int64_t, Space> winner;     // per vertex
-  Kokkos::View<int[4], typename Space::memory_space> count;
+  View1<Real, Space> tri_volume;    // per triangle: 6 x its signed tetrahedron with the first vertex
+  Kokkos::View<int* [4], Kokkos::LayoutRight, typename Space::memory_space> count;  // per membrane
   FlipScratch() = default;
-  FlipScratch(int n_vertices, int n_edges)
+  FlipScratch(int n_vertices, int n_edges, int n_triangles, int n_membranes)
       : priority("membrane::flip_priority", n_edges), winner("membrane::flip_winner", n_vertices),
-        count("membrane::flip_count") {}
+        tri_volume("membrane::flip_tri_volume", n_triangles), count("membrane::flip_count", n_membranes) {}
 };
 
+// The largest (priority, pair id) over the bonds of vertex v's quads: the bonds v ends and the
+// sides opposite v; a branch-free maximum, the comparisons being coin flips.
+template <class Space>
+KOKKOS_INLINE_FUNCTION int64_t flip_winner(const MeshTopology<Space>& t, const View1<uint32_t, Space>& prio, int v,
+                                           int n) {
+  const int deg = t.deg(v);
+  uint32_t best_w = 0;
+  int64_t best_id = -1;
+  auto consider = [&](int u, int w, int e) {
+    const uint32_t pw = prio(e);
+    const int64_t id = pair_id(u, w, n);
+    const bool better = (pw > best_w) | ((pw == best_w) & (id > best_id));
+    best_w = better ? pw : best_w;
+    best_id = better ? id : best_id;
+  };
+  for (int k = 0; k < deg; ++k) {
+    const int u = t.ring(v, k), w = t.ring(v, (k + 1) % deg), tr = t.ring_tri(v, k);
+    consider(v, u, t.ring_edge(v, k));                                         // v is an end
+    consider(u, w, t.tri_edge(tr, (corner_of(t.triangles, tr, v) + 1) % 3));  // v is opposite
+  }
+  return best_id;
+}
+
+enum class FlipOutcome { not_proposed, refused, rejected_sigma, rejected_nonfinite, accepted };
+
+// The attempt of bond e in a sweep whose membrane volume is V (winners current): the rules,
+// dU, Metropolis, the veto, and on acceptance the in-place patch of the topology.
+template <class Real, class Space, class Veto>
+KOKKOS_INLINE_FUNCTION FlipOutcome flip_attempt(const MeshTopology<Space>& t, const Vec3View<Real, Space>& x,
+                                                const View1<int64_t, Space>& winner, int e, int n, Real V, Real V0,
+                                                const FlipParams<Real>& p, const Veto& veto) {
+  // the ends first: they never change in this sweep, and a bond bordering a proposed quad
+  // loses at one of them, so it does not read the fields that flip is rewriting
+  const int a = t.edges(e, 0), b = t.edges(e, 1);
+  const int64_t id = pair_id(a, b, n);
+  if (winner(a) != id || winner(b) != id) return FlipOutcome::not_proposed;
+  const int c = t.edges(e, 2), d = t.edges(e, 3);
+  if (winner(c) != id || winner(d) != id) return FlipOutcome::not_proposed;
+  if (t.deg(a) <= p.deg_min || t.deg(b) <= p.deg_min || t.deg(c) >= p.deg_max || t.deg(d) >= p.deg_max)
+    return FlipOutcome::refused;
+  if (ring_slot(t, c, d) >= 0) return FlipOutcome::refused;
+  const Vec3<Real> xa = load3(x, a), xb = load3(x, b), xc = load3(x, c), xd = load3(x, d);
+  const Real l_new = norm(xc - xd);
+  if (l_new >= p.tether.l_max) return FlipOutcome::refused;
+  if (dot(cross(xd - xa, xc - xa), cross(xb - xd, xc - xd)) <= Real(0)) return FlipOutcome::refused;
+  // bending: old and new rings of the four quad vertices
+  int nb[kMaxRing];
+  const int quad[4] = {a, b, c, d};
+  const int drop[4] = {b, a, -1, -1}, after[4] = {-1, -1, a, b}, ins[4] = {-1, -1, d, c};
+  Real du = 0;
+  for (int q = 0; q < 4; ++q) {
+    Vec3<Real> L;
+    Real sigma;
+    const int d0 = edited_ring(t, quad[q], -1, -1, -1, nb);
+    const Real u0 = vertex_curvature(x, quad[q], nb, d0, L, sigma);
+    const int d1 = edited_ring(t, quad[q], drop[q], after[q], ins[q], nb);
+    const Real u1 = vertex_curvature(x, quad[q], nb, d1, L, sigma);
+    if (!(sigma > Real(0))) return FlipOutcome::rejected_sigma;
+    du += Real(0.5) * p.kappa * (u1 - u0);
+  }
+  Real u_new, u_old, dudr;
+  p.tether.attraction(l_new, u_new, dudr);
+  p.tether.attraction(norm(xa - xb), u_old, dudr);
+  du += u_new - u_old;
+  du += tri_area_energy(xa, xd, xc, p.k_S, p.S0) + tri_area_energy(xd, xb, xc, p.k_S, p.S0) -
+        tri_area_energy(xa, xb, xc, p.k_S, p.S0) - tri_area_energy(xb, xa, xd, p.k_S, p.S0);
+  // volume change = signed tetrahedron (new minus old triangles, taken relative to c)
+  const Real dv = -dot(xb - xc, cross(xa - xc, xd - xc)) / Real(6);
+  du += p.k_V * (V - V0) * dv + Real(0.5) * p.k_V * dv * dv;
+  if (!finite(du)) return FlipOutcome::rejected_nonfinite;
+  const Philox4x32 r = flip_draw(p.seed, p.sweep, a, b);
+  const Real u = Real((double(r.v[1]) + 0.5) * 2.3283064365386963e-10);
+  if (!(du <= Real(0) || u < math::exp(-du / p.kBT))) return FlipOutcome::refused;
+  if (flip_vetoed(veto, e, a, b, c, d)) return FlipOutcome::refused;
+  // patch: triangles t0 = (a, d, c), t1 = (d, b, c); rings; the bond itself and its four
+  // neighbours (their sides facing the quad)
+  const int t0 = t.edge_tri(e, 0), t1 = t.edge_tri(e, 1);
+  t.triangles(t0, 0) = a; t.triangles(t0, 1) = d; t.triangles(t0, 2) = c;
+  t.triangles(t1, 0) = d; t.triangles(t1, 1) = b; t.triangles(t1, 2) = c;
+  const int sa_c = ring_slot(t, a, c), sa_d = ring_slot(t, a, d), sb_c = ring_slot(t, b, c), sb_d = ring_slot(t, b, d);
+  const int e_ac = t.ring_edge(a, sa_c), e_ad = t.ring_edge(a, sa_d);
+  const int e_bc = t.ring_edge(b, sb_c), e_bd = t.ring_edge(b, sb_d);
+  t.ring_tri(a, sa_d) = t0;
+  ring_remove(t, a, ring_slot(t, a, b));
+  t.ring_tri(b, sb_c) = t1;
+  ring_remove(t, b, ring_slot(t, b, a));
+  ring_insert(t, c, ring_slot(t, c, a), d, t1, e);
+  ring_insert(t, d, ring_slot(t, d, b), c, t0, e);
+  set_edge_side(t, e_ad, a, c, t0);
+  set_edge_side(t, e_ac, c, d, t0);
+  set_edge_side(t, e_bd, d, c, t1);
+  set_edge_side(t, e_bc, b, d, t1);
+  t.tri_edge(t0, 0) = e_ad; t.tri_edge(t0, 1) = e; t.tri_edge(t0, 2) = e_ac;
+  t.tri_edge(t1, 0) = e_bd; t.tri_edge(t1, 1) = e_bc; t.tri_edge(t1, 2) = e;
+  const bool c_lo = c < d;
+  t.edges(e, 0) = c_lo ? c : d; t.edges(e, 1) = c_lo ? d : c;
+  t.edges(e, 2) = c_lo ? b : a; t.edges(e, 3) = c_lo ? a : b;
+  t.edge_tri(e, 0) = c_lo ? t1 : t0; t.edge_tri(e, 1) = c_lo ? t0 : t1;
+  return FlipOutcome::accepted;
+}
+
+// One sweep over all membranes; volume(m) receives each membrane's V at x.
 template <class Real, class Space, class Veto = NoFlipVeto>
 FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, const Vec3View<Real, Space>& x,
-                          const View1<int, Space>& membrane_id, const View1<Real, Space>& volume,
-                          const View1<Real, Space>& volume0, const View1<int, Space>& stale,
-                          const FlipScratch<Space>& fs, FlipParams<Real> p, Veto veto = Veto()) {
-  const int n = int(x.extent(0)), ne = t.n_edges();
+                          const View1<int, Space>& vertex_offset, const View1<int, Space>& triangle_offset,
+                          const View1<Real, Space>& volume, const View1<Real, Space>& volume0,
+                          const View1<int, Space>& stale, const FlipScratch<Real, Space>& fs, FlipParams<Real> p,
+                          Veto veto = Veto()) {
+  const int n = int(x.extent(0)), nm = int(volume.extent(0));
   const auto prio = fs.priority;
   const auto winner = fs.winner;
+  const auto tv = fs.tri_volume;
   const auto count = fs.count;
+  using Member = typename Kokkos::TeamPolicy<Space>::member_type;
   Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::flip_priority"), Kokkos::RangePolicy<Space>(space, 0, ne),
-      KOKKOS_LAMBDA(int e) { prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0]; });
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::flip_winner"), Kokkos::RangePolicy<Space>(space, 0, n), KOKKOS_LAMBDA(int v) {
-        const int deg = t.deg(v);
-        uint32_t best_w = 0;
-        int64_t best_id = -1;
-        // branch-free maximum of (priority, pair id): the comparisons are coin flips
-        auto consider = [&](int u, int w, int e) {
-          const uint32_t pw = prio(e);
-          const int64_t id = pair_id(u, w, n);
-          const bool better = (pw > best_w) | ((pw == best_w) & (id > best_id));
-          best_w = better ? pw : best_w;
-          best_id = better ? id : best_id;
-        };
-        for (int k = 0; k < deg; ++k) {
-          const int u = t.ring(v, k), w = t.ring(v, (k + 1) % deg), tr = t.ring_tri(v, k);
-          consider(v, u, t.ring_edge(v, k));  // v is an end
-          // v is opposite: the side (corner + 1, corner + 2) of triangle (v, u, w)
-          consider(u, w, t.tri_edge(tr, (corner_of(t.triangles, tr, v) + 1) % 3));
-        }
-        winner(v) = best_id;
-      });
-  Kokkos::deep_copy(space, count, 0);
-  Kokkos::parallel_for(
-      MPCFLOW_LABEL("membrane::flip_attempt"), Kokkos::RangePolicy<Space>(space, 0, ne), KOKKOS_LAMBDA(int e) {
-        // the ends first: they never change in this sweep, and a bond bordering a proposed quad
-        // loses at one of them, so it does not read the fields that flip is rewriting
-        const int a = t.edges(e, 0), b = t.edges(e, 1);
-        const int64_t id = pair_id(a, b, n);
-        if (winner(a) != id || winner(b) != id) return;
-        const int c = t.edges(e, 2), d = t.edges(e, 3);
-        if (winner(c) != id || winner(d) != id) return;
-        Kokkos::atomic_add(&count(0), 1);
-        if (t.deg(a) <= p.deg_min || t.deg(b) <= p.deg_min || t.deg(c) >= p.deg_max || t.deg(d) >= p.deg_max) return;
-        if (ring_slot(t, c, d) >= 0) return;
-        const Vec3<Real> xa = load3(x, a), xb = load3(x, b), xc = load3(x, c), xd = load3(x, d);
-        const Real l_new = norm(xc - xd);
-        if (l_new >= p.tether.l_max) return;
-        if (dot(cross(xd - xa, xc - xa), cross(xb - xd, xc - xd)) <= Real(0)) return;
-        // bending: old and new rings of the four quad vertices
-        int nb[kMaxRing];
-        const int quad[4] = {a, b, c, d};
-        const int drop[4] = {b, a, -1, -1}, after[4] = {-1, -1, a, b}, ins[4] = {-1, -1, d, c};
-        Real du = 0;
-        for (int q = 0; q < 4; ++q) {
-          Vec3<Real> L;
-          Real sigma;
-          const int d0 = edited_ring(t, quad[q], -1, -1, -1, nb);
-          const Real e0 = vertex_curvature(x, quad[q], nb, d0, L, sigma);
-          const int d1 = edited_ring(t, quad[q], drop[q], after[q], ins[q], nb);
-          const Real e1 = vertex_curvature(x, quad[q], nb, d1, L, sigma);
-          if (!(sigma > Real(0))) { Kokkos::atomic_add(&count(2), 1); return; }
-          du += Real(0.5) * p.kappa * (e1 - e0);
-        }
-        Real u_new, u_old, dudr;
-        p.tether.attraction(l_new, u_new, dudr);
-        p.tether.attraction(norm(xa - xb), u_old, dudr);
-        du += u_new - u_old;
-        du += tri_area_energy(xa, xd, xc, p.k_S, p.S0) + tri_area_energy(xd, xb, xc, p.k_S, p.S0) -
-              tri_area_energy(xa, xb, xc, p.k_S, p.S0) - tri_area_energy(xb, xa, xd, p.k_S, p.S0);
-        // volume change = signed tetrahedron (new minus old triangles, taken relative to c)
-        const Real dv = -dot(xb - xc, cross(xa - xc, xd - xc)) / Real(6);
-        const int m = membrane_id(a);
-        du += p.k_V * (volume(m) - volume0(m)) * dv + Real(0.5) * p.k_V * dv * dv;
-        if (!finite(du)) { Kokkos::atomic_add(&count(3), 1); return; }
-        const Philox4x32 r = flip_draw(p.seed, p.sweep, a, b);
-        const Real u = Real((double(r.v[1]) + 0.5) * 2.3283064365386963e-10);
-        if (!(du <= Real(0) || u < math::exp(-du / p.kBT))) return;
-        if (flip_vetoed(veto, e, a, b, c, d)) return;
-        // patch: triangles t0 = (a, d, c), t1 = (d, b, c); rings; the bond itself and its four
-        // neighbours (their sides facing the quad)
-        const int t0 = t.edge_tri(e, 0), t1 = t.edge_tri(e, 1);
-        t.triangles(t0, 0) = a; t.triangles(t0, 1) = d; t.triangles(t0, 2) = c;
-        t.triangles(t1, 0) = d; t.triangles(t1, 1) = b; t.triangles(t1, 2) = c;
-        const int sa_c = ring_slot(t, a, c), sa_d = ring_slot(t, a, d), sb_c = ring_slot(t, b, c), sb_d = ring_slot(t, b, d);
-        const int e_ac = t.ring_edge(a, sa_c), e_ad = t.ring_edge(a, sa_d);
-        const int e_bc = t.ring_edge(b, sb_c), e_bd = t.ring_edge(b, sb_d);
-        t.ring_tri(a, sa_d) = t0;
-        ring_remove(t, a, ring_slot(t, a, b));
-        t.ring_tri(b, sb_c) = t1;
-        ring_remove(t, b, ring_slot(t, b, a));
-        ring_insert(t, c, ring_slot(t, c, a), d, t1, e);
-        ring_insert(t, d, ring_slot(t, d, b), c, t0, e);
-        set_edge_side(t, e_ad, a, c, t0);
-        set_edge_side(t, e_ac, c, d, t0);
-        set_edge_side(t, e_bd, d, c, t1);
-        set_edge_side(t, e_bc, b, d, t1);
-        t.tri_edge(t0, 0) = e_ad; t.tri_edge(t0, 1) = e; t.tri_edge(t0, 2) = e_ac;
-        t.tri_edge(t1, 0) = e_bd; t.tri_edge(t1, 1) = e_bc; t.tri_edge(t1, 2) = e;
-        const bool c_lo = c < d;
-        t.edges(e, 0) = c_lo ? c : d; t.edges(e, 1) = c_lo ? d : c;
-        t.edges(e, 2) = c_lo ? b : a; t.edges(e, 3) = c_lo ? a : b;
-        t.edge_tri(e, 0) = c_lo ? t1 : t0; t.edge_tri(e, 1) = c_lo ? t0 : t1;
-        Kokkos::atomic_fetch_max(&stale(m), 1);
-        Kokkos::atomic_add(&count(1), 1);
+      MPCFLOW_LABEL("membrane::flip_sweep"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
+      KOKKOS_LAMBDA(const Member& team) {
+        const int m = team.league_rank(), t0 = triangle_offset(m), t1 = triangle_offset(m + 1);
+        Kokkos::single(Kokkos::PerTeam(team), [&]() {
+          for (int k = 0; k < 4; ++k) count(m, k) = 0;
+        });
+        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
+          prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0];
+        });
+        const Vec3<Real> o = load3(x, t.triangles(t0, 0));
+        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, t0, t1), [&](int tr) {
+          tv(tr) = dot(load3(x, t.triangles(tr, 0)) - o,
+                       cross(load3(x, t.triangles(tr, 1)) - o, load3(x, t.triangles(tr, 2)) - o));
+        });
+        team.team_barrier();
+        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)),
+                             [&](int v) { winner(v) = flip_winner(t, prio, v, n); });
+        // every thread sums the volume terms in triangle order: V does not depend on the team
+        Real V = 0;
+        for (int tr = t0; tr < t1; ++tr) V += tv(tr);
+        V /= Real(6);
+        const Real V0 = volume0(m);
+        team.team_barrier();
+        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
+          const FlipOutcome r = flip_attempt(t, x, winner, e, n, V, V0, p, veto);
+          if (r != FlipOutcome::not_proposed) Kokkos::atomic_add(&count(m, 0), 1);
+          if (r == FlipOutcome::accepted) Kokkos::atomic_add(&count(m, 1), 1);
+          if (r == FlipOutcome::rejected_sigma) Kokkos::atomic_add(&count(m, 2), 1);
+          if (r == FlipOutcome::rejected_nonfinite) Kokkos::atomic_add(&count(m, 3), 1);
+        });
+        team.team_barrier();
+        Kokkos::single(Kokkos::PerTeam(team), [&]() {
+          volume(m) = V;
+          if (count(m, 1) > 0) stale(m) = 1;
+        });
       });
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), count);
   FlipCount out;
-  out.proposed = h(0); out.accepted = h(1); out.rejected_sigma = h(2); out.rejected_nonfinite = h(3);
+  for (int m = 0; m < nm; ++m) {
+    out.proposed += h(m, 0); out.accepted += h(m, 1); out.rejected_sigma += h(m, 2); out.rejected_nonfinite += h(m, 3);
+  }
   return out;
 }
 }  // namespace mpcflow::membrane

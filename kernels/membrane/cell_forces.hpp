@@ -43,6 +43,7 @@
 #include "kernels/coupling/vertex_wall.hpp"
 #include "kernels/membrane/bending_force.hpp"
 #include "kernels/membrane/langevin_verlet.hpp"
+#include "kernels/membrane/membrane_team.hpp"
 #include "kernels/membrane/spring_network_force.hpp"
 #include "kernels/membrane/stability_check.hpp"
 #include "kernels/membrane/tether_force.hpp"
@@ -390,15 +391,6 @@ template <class Real, class Space> struct CellForces {
     gather_pass<kThermostat>(team, m, close);
   }
 };
-
-// Threads per membrane: on a CPU the threads shared out over the membranes (one cell on two
-// threads: a team of two; a hundred cells: one thread each); on a device a block per membrane.
-// Results do not depend on it (gathers in a fixed order, the volume summed alike by every thread).
-template <class Space> int membrane_team_size(const Space& space, int n_membranes) {
-  if (!Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename Space::memory_space>::accessible) return 128;
-  const int t = space.concurrency() / (n_membranes > 0 ? n_membranes : 1);
-  return t < 1 ? 1 : t;
-}
 
 // Forces and energies of every membrane into c.f, c.e (volumes into c.volume).
 template <class Real, class Space> void cell_forces(const Space& space, const CellForces<Real, Space>& c) {

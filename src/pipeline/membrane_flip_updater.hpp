@@ -19,7 +19,7 @@ namespace mpcflow {
 template <class Real, class Space = ExecSpace> class BondFlipUpdater {
  public:
   BondFlipUpdater(const MembraneModel& model, const MembraneState<Real, Space>& s)
-      : m_(model), scratch_(s.n_vertices(), s.topo.n_edges()) {}
+      : m_(model), scratch_(s.n_vertices(), s.topo.n_edges(), int(s.topo.triangles.extent(0)), s.n_membranes()) {}
   void set_model(const MembraneModel& model) { m_ = model; }
   // Proposals, acceptances and rejections summed over all sweeps.
   const membrane::FlipCount& total() const { return total_; }
@@ -29,11 +29,10 @@ template <class Real, class Space = ExecSpace> class BondFlipUpdater {
   template <class Veto = membrane::NoFlipVeto>
   membrane::FlipCount sweep(MembraneState<Real, Space>& s, Veto veto = Veto()) {
     const Space space;
-    membrane::membrane_volume(space, s.topo, s.x, s.triangle_offset, s.volume);
     const membrane::FlipParams<Real> fp{m_.seed, sweep_++, Real(m_.kBT), Real(m_.kappa), Real(m_.k_S), Real(m_.S0),
                                         Real(m_.k_V), m_.tether<Real>(), m_.deg_min, m_.deg_max};
-    const auto c = membrane::bond_flip_sweep(space, s.topo, s.x, s.membrane_id, s.volume, s.volume0, s.forces_stale,
-                                             scratch_, fp, veto);
+    const auto c = membrane::bond_flip_sweep(space, s.topo, s.x, s.vertex_offset, s.triangle_offset, s.volume, s.volume0,
+                                             s.forces_stale, scratch_, fp, veto);
     total_.proposed += c.proposed;
     total_.accepted += c.accepted;
     total_.rejected_sigma += c.rejected_sigma;
@@ -43,7 +42,7 @@ template <class Real, class Space = ExecSpace> class BondFlipUpdater {
 
  private:
   MembraneModel m_;
-  membrane::FlipScratch<Space> scratch_;
+  membrane::FlipScratch<Real, Space> scratch_;
   uint32_t sweep_ = 0;
   membrane::FlipCount total_;
 };
