@@ -21,8 +21,8 @@
 // passes separated by two team barriers (a sweep of five launches and a count reset cost ~4.5 us
 // of fork and join each at 2 threads, more than the work of a 500-vertex cell, bench/RESULTS.md):
 //   priority: per bond one Philox block, writes one uint32; per triangle its volume term
-//             (9 reals read, 1 written), summed after the barrier by every thread in triangle
-//             order (V the same for any team size);
+//             (9 reals read), summed per block of 8 triangles and after the barrier over the
+//             blocks by every thread (V the same for any team size, membrane_team.hpp);
 //   winner:   per vertex the priorities of its 2 deg quad-incident bonds (ring_edge, tri_edge);
 //             writes one int64;
 //   attempt:  per bond; reads 4 winners, the 4 rings and ~40 positions for a proposed bond; on
@@ -137,12 +137,12 @@ template <class V> KOKKOS_INLINE_FUNCTION bool flip_vetoed(const V& veto, int e,
 template <class Real, class Space> struct FlipScratch {
   View1<uint32_t, Space> priority;  // per edge
   View1<int64_t, Space> winner;     // per vertex
-  View1<Real, Space> tri_volume;    // per triangle: 6 x its signed tetrahedron with the first vertex
+  View1<Real, Space> volume_block;  // per block of triangles: 6 x their signed tetrahedra with the first vertex
   Kokkos::View<int* [4], Kokkos::LayoutRight, typename Space::memory_space> count;  // per membrane
   FlipScratch() = default;
   FlipScratch(int n_vertices, int n_edges, int n_triangles, int n_membranes)
       : priority("membrane::flip_priority", n_edges), winner("membrane::flip_winner", n_vertices),
-        tri_volume("membrane::flip_tri_volume", n_triangles), count("membrane::flip_count", n_membranes) {}
+        volume_block("membrane::flip_volume_block", sum_blocks(n_triangles, n_membranes)), count("membrane::flip_count", n_membranes) {}
 };
 
 // The largest (priority, pair id) over the bonds of vertex v's quads: the bonds v ends and the
@@ -256,7 +256,7 @@ FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, cons
   const int n = int(x.extent(0)), nm = int(volume.extent(0));
   const auto prio = fs.priority;
   const auto winner = fs.winner;
-  const auto tv = fs.tri_volume;
+  const auto vb = fs.volume_block;
   const auto count = fs.count;
   using Member = typename Kokkos::TeamPolicy<Space>::member_type;
   Kokkos::parallel_for(
@@ -270,17 +270,14 @@ FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, cons
           prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0];
         });
         const Vec3<Real> o = load3(x, t.triangles(t0, 0));
-        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, t0, t1), [&](int tr) {
-          tv(tr) = dot(load3(x, t.triangles(tr, 0)) - o,
-                       cross(load3(x, t.triangles(tr, 1)) - o, load3(x, t.triangles(tr, 2)) - o));
+        triangle_blocks(team, m, t0, t1, vb, [&](int tr) {
+          return dot(load3(x, t.triangles(tr, 0)) - o, cross(load3(x, t.triangles(tr, 1)) - o, load3(x, t.triangles(tr, 2)) - o));
         });
         team.team_barrier();
         Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)),
                              [&](int v) { winner(v) = flip_winner(t, prio, v, n); });
-        // every thread sums the volume terms in triangle order: V does not depend on the team
-        Real V = 0;
-        for (int tr = t0; tr < t1; ++tr) V += tv(tr);
-        V /= Real(6);
+        // every thread sums the blocks' partials in order: V does not depend on the team
+        const Real V = block_total(vb, m, t0, t1) / Real(6);
         const Real V0 = volume0(m);
         team.team_barrier();
         Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {

@@ -8,7 +8,8 @@
 //   triangle  per triangle once: normal n = (r1 - r0) x (r2 - r0) (|n| = 2S for all three
 //             corners), the three cotangents cot_k = (u.w)/|n| and their gradients with respect
 //             to the two other corners, the area factor k_S (S - S0) / (2|n|), (k_S/2)(S - S0)^2,
-//             and the signed volume r0.(r1 x r2) relative to the membrane's first vertex.
+//             and the signed volume r0.(r1 x r2) relative to the membrane's first vertex, summed
+//             per block of 8 triangles (the triangle and corner passes share out the same blocks).
 //   vertex    per vertex, over its ring: L_i = sum_j w_ij (r_i - r_j), sigma_i = (1/4) sum_j
 //             w_ij r_ij^2 from the stored cotangents, A_i = kappa L_i / sigma_i,
 //             B_i = kappa |L_i|^2 / (2 sigma_i^2) (bending_force.hpp); tether attraction and the
@@ -22,11 +23,9 @@
 //   corner    per triangle once: the bending force on each corner from the three angles of this
 //             triangle (chain rule through the stored cotangent gradients, bending_force.hpp)
 //             plus the area force -k_S (S - S0) dS/dr; 9 reals.
-//   gather    V_m = (1/6) sum_t in triangle order (every thread the same sum: no barrier; the
-//             volumes sit in their own dense array, 8 per cache line: inside the 35-real
-//             triangle records each thread's sum pulled one line per triangle, half of them just
-//             rewritten by the other thread's corner pass, from the other core),
-//             then per vertex: its partial force + its corners' forces + the volume force
+//   gather    V_m = (1/6) sum over the triangle pass's per-block partials in block order (every
+//             thread the same sum: no barrier; a thread reads one partial per 8 triangles, not
+//             the other thread's per-triangle terms, membrane_team.hpp), then per vertex: its partial force + its corners' forces + the volume force
 //             -k_V (V - V0) dV/dr; writes f and e. With a kick, the closing half kick
 //             v += (dt/2m) f and the stability check (stability_check.hpp), whose lowest
 //             failing vertex per membrane is kept as 8 * (vertex - first vertex) + reason; and
@@ -77,7 +76,7 @@ template <class Real, class Space> struct CellForceScratch {
   Kokkos::View<Real* [kTriData], Kokkos::LayoutRight, mem> tri;
   Vec3View<Real, Space> A, x_list, f_vertex, f_ext;       // f_vertex, e_vertex: the vertex pass's share
   View1<Real, Space> B, e_vertex, e_ext;                  // f_ext, e_ext: from other membranes
-  View1<Real, Space> tri_volume;                          // r0.(r1 x r2) per triangle (see gather)
+  View1<Real, Space> volume_block;                        // sums of r0.(r1 x r2) per block (membrane_team.hpp)
   Kokkos::View<int* [kMaxList], Kokkos::LayoutRight, mem> list;
   View1<int, Space> list_n, order;                        // order: vertices sorted along the sweep axis
   View1<Real, Space> key;                                 // their coordinate on that axis
@@ -88,7 +87,7 @@ template <class Real, class Space> struct CellForceScratch {
         x_list("membrane::x_list", n_vertices), f_vertex("membrane::f_vertex", n_vertices),
         f_ext("membrane::f_ext", n_vertices), B("membrane::bending_B", n_vertices),
         e_vertex("membrane::e_vertex", n_vertices), e_ext("membrane::e_ext", n_vertices),
-        tri_volume("membrane::tri_volume", n_triangles),
+        volume_block("membrane::volume_block", sum_blocks(n_triangles, n_membranes)),
         list("membrane::list", n_vertices), list_n("membrane::list_n", n_vertices),
         order("membrane::list_order", n_vertices), key("membrane::list_key", n_vertices),
         list_valid("membrane::list_valid", n_membranes), list_overflow("membrane::list_overflow", n_membranes),
@@ -261,7 +260,7 @@ template <class Real, class Space> struct CellForces {
   template <class Member> KOKKOS_INLINE_FUNCTION void triangle_pass(const Member& team, int m) const {
     const auto tri = topo.triangles;
     const Vec3<Real> o = load3(x, vertex_offset(m));
-    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, triangle_offset(m), triangle_offset(m + 1)), [&](int t) {
+    triangle_blocks(team, m, triangle_offset(m), triangle_offset(m + 1), s.volume_block, [&](int t) {
       const Vec3<Real> r[3] = {load3(x, tri(t, 0)), load3(x, tri(t, 1)), load3(x, tri(t, 2))};
       const Vec3<Real> n = cross(r[1] - r[0], r[2] - r[0]);
       const Real two_s = norm(n), ic = Real(1) / two_s, ic3 = ic * ic * ic;
@@ -277,7 +276,7 @@ template <class Real, class Space> struct CellForces {
       s.tri(t, slot::normal) = n.x; s.tri(t, slot::normal + 1) = n.y; s.tri(t, slot::normal + 2) = n.z;
       s.tri(t, slot::area_coef) = p.k_S * ds * Real(0.5) * ic;
       s.tri(t, slot::area_e) = Real(0.5) * p.k_S * ds * ds;
-      s.tri_volume(t) = dot(r[0] - o, cross(r[1] - o, r[2] - o));
+      return dot(r[0] - o, cross(r[1] - o, r[2] - o));
     });
   }
 
@@ -288,7 +287,7 @@ template <class Real, class Space> struct CellForces {
       const Vec3<Real> d = xp - xq;
       return Real(0.5) * dot(Ap - Aq, d) - Real(0.125) * (Bp + Bq) * norm2(d);
     };
-    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, triangle_offset(m), triangle_offset(m + 1)), [&](int t) {
+    for_triangle_blocks(team, triangle_offset(m), triangle_offset(m + 1), [&](int t) {
       const int id[3] = {tri(t, 0), tri(t, 1), tri(t, 2)};
       const Vec3<Real> r[3] = {load3(x, id[0]), load3(x, id[1]), load3(x, id[2])};
       auto g3 = [&](int base) { return Vec3<Real>{s.tri(t, base), s.tri(t, base + 1), s.tri(t, base + 2)}; };
@@ -333,10 +332,8 @@ template <class Real, class Space> struct CellForces {
     const int v0 = vertex_offset(m);
     Real dv = 0;
     if (area) {
-      // every thread the same sum in triangle order
-      Real sum = 0;
-      for (int t = triangle_offset(m); t < triangle_offset(m + 1); ++t) sum += s.tri_volume(t);
-      const Real vm = sum / Real(6);
+      // every thread the same sum of the blocks' partials
+      const Real vm = block_total(s.volume_block, m, triangle_offset(m), triangle_offset(m + 1)) / Real(6);
       Kokkos::single(Kokkos::PerTeam(team), [&]() { volume(m) = vm; });
       dv = vm - volume0(m);
     }
