@@ -173,7 +173,11 @@ template <class Real, class Wall, class Exec> struct StreamMarkedAndBin {
   Grid<Real> g;
   KOKKOS_FORCEINLINE_FUNCTION int operator()(const int i) const {
     const int c = cell(i);
-    if (c >= 0) return c;
+    return c >= 0 ? c : stream_marked(i);
+  }
+  // Out of line: inlined, the bounce-back's registers crowded the loop over all particles, whose
+  // counter and view pointers were spilled and reloaded for every one (perf annotate).
+  KOKKOS_FUNCTION __attribute__((noinline)) int stream_marked(const int i) const {
     Vec3<Real> r = load3(move.x, i), u = load3(move.v, i);
     bounce.stream(i, r, u, move.wall, move.p.h, move.p.g);
     return solvent::cell_of(move.store(i, r, u), s, g);
