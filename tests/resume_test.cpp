@@ -67,16 +67,18 @@ std::map<std::string, std::string> uninterrupted(const Scene& s, Maker make) {
 // Stops after `stop_at` steps on `first`, continues from the checkpoint's bytes on `second`
 // (built from pipeline_scene, as mpcflow run does, if `as_cli`); returns the outcome and (in
 // `state`) the final positions and velocities.
+// The checkpoint's bytes after the first `steps` steps of s on `make`'s pipeline.
+std::string checkpoint_after(const Scene& s, int64_t steps, Maker make) {
+  auto p = make(s);
+  RunLoop loop(s, *p);
+  EXPECT_FALSE(loop.run([&](int64_t done) { return done == steps; }));
+  EXPECT_EQ(loop.steps_done(), steps);
+  return run_checkpoint(s, loop, *p).bytes();
+}
+
 std::map<std::string, std::string> resumed(const Scene& s, int64_t stop_at, Maker first, Maker second,
                                            std::vector<double>* state = nullptr, bool as_cli = false) {
-  std::string bytes;
-  {
-    auto p = first(s);
-    RunLoop loop(s, *p);
-    EXPECT_FALSE(loop.run([&](int64_t done) { return done == stop_at; }));
-    EXPECT_EQ(loop.steps_done(), stop_at);
-    bytes = run_checkpoint(s, loop, *p).bytes();
-  }
+  const std::string bytes = checkpoint_after(s, stop_at, first);
   const io::CheckpointReader r(bytes, "test checkpoint");
   const Scene s2 = checkpoint_scene(r);
   auto p = second(as_cli ? pipeline_scene(s2, r) : s2);
@@ -139,19 +141,35 @@ TEST(Resume, CoupledIsBitIdentical) {
   check_resume(s, {3, 10, 15, 25});
 }
 
+// A coupled run started from another run's state takes the new scene's network stiffness, as it
+// takes kappa (membrane.k_el is a model key; the checkpoint's value once overrode it silently);
+// a resumed run keeps its own.
+TEST(Resume, CoupledContinuationTakesTheNewSpringConstant) {
+  const std::vector<std::string> rbc = {"membrane.model=\"rbc\"", "membrane.network_step=0"};
+  std::vector<std::string> first = rbc, second = rbc;
+  first.push_back("membrane.k_el=1");
+  second.push_back("membrane.k_el=2");
+  const std::string bytes = checkpoint_after(scene(test::tiny_coupled, coupled_run, first), 9, make_pipeline);
+  const io::CheckpointReader r(bytes, "test checkpoint");
+  ASSERT_EQ(r.scalar<double>("membrane.k_el"), 1.0);
+  for (const bool resume : {false, true}) {
+    const Scene s2 = resume ? checkpoint_scene(r) : scene(test::tiny_coupled, coupled_run, second);
+    auto p = make_pipeline(pipeline_scene(s2, r));
+    RunLoop loop(s2, *p);
+    p->load_state(r, resume);
+    if (resume) loop.load(r);
+    const io::CheckpointReader after(run_checkpoint(s2, loop, *p).bytes(), "after loading");
+    EXPECT_EQ(after.scalar<double>("membrane.k_el"), resume ? 1.0 : 2.0) << (resume ? "resumed" : "from");
+  }
+}
+
 // A continued coupled run leaves out the membranes' pre-relaxation (pipeline_scene: the
 // checkpoint carries the model's bond length, the state replaces the relaxed start) and still
 // ends with the bytes of the run never stopped. The relaxation is real: the pipelines built
 // with and without it start from different membranes.
 TEST(Resume, CoupledContinuationSkipsThePreRelaxation) {
   const Scene s = scene(test::tiny_coupled, coupled_run, {"membrane.relax_steps=40"});
-  std::string bytes;
-  {
-    auto p = make_pipeline(s);
-    RunLoop loop(s, *p);
-    EXPECT_FALSE(loop.run([&](int64_t done) { return done == 9; }));
-    bytes = run_checkpoint(s, loop, *p).bytes();
-  }
+  const std::string bytes = checkpoint_after(s, 9, make_pipeline);
   const io::CheckpointReader r(bytes, "test checkpoint");
   ASSERT_TRUE(r.has("membrane.bond_length"));
   EXPECT_EQ(pipeline_scene(s, r).membrane.relax_steps, 0);

@@ -18,8 +18,8 @@
 // bond; repulsion acts on all pairs and is unchanged) + area (two triangles) + volume.
 // Kernel: one launch, a league over membranes with one team per membrane (as the force pass,
 // cell_forces.hpp; on a CPU one thread per cell, or a few for fewer cells than threads), in three
-// passes separated by two team barriers (a sweep of five launches and a count reset cost ~4.5 us
-// of fork and join each at 2 threads, more than the work of a 500-vertex cell, bench/RESULTS.md):
+// passes separated by two team barriers (as five launches and a count reset, each paid ~4.5 us of
+// fork and join at 2 threads beside ~30 us of work for a 500-vertex cell, bench/RESULTS.md):
 //   priority: per bond one Philox block, writes one uint32; per triangle its volume term
 //             (9 reals read), summed per block of 8 triangles and after the barrier over the
 //             blocks by every thread (V the same for any team size, membrane_team.hpp);

@@ -256,7 +256,14 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     model_.bond_length = dyn_->model().bond_length;  // the checkpoint's, if it carries one
     network_pending_ = r.scalar<int32_t>("membrane.network_pending") != 0;
     last_step_ = r.scalar<int64_t>("coupling.last_step");
-    if (!resume) return;
+    if (!resume) {
+      // a new run from this state: the network (if the old run froze one) stays and the new
+      // scene's k_el applies, as kappa and the other model keys do (the standalone pipeline alike)
+      auto c = dyn_->counters();
+      c.k_el = section_.k_el;
+      dyn_->restore(c);
+      return;
+    }
     const auto c = r.get<int64_t>("coupling.counts");
     if (c.size() != 4) throw io::CheckpointError(r.origin() + ": coupling.counts of another version");
     counts_ = {c[0], c[1], c[2], c[3]};
