@@ -2,8 +2,9 @@
 // process may use, hand a counter back and forth. It is the price of every line one thread
 // writes and another reads next, so it bounds what a team of threads on one membrane gains
 // (bench/RESULTS.md: on the 2-vCPU VM it moves between ~100 ns, the vCPUs sharing a cache, and
-// ~350 ns, not sharing one, and the 2-thread MembraneStep with it). Record it beside any
-// multi-threaded timing. Linux only (thread affinity); skipped with fewer than two CPUs.
+// ~370 ns, not sharing one, and the 2-thread MembraneStep with it). Record it beside any
+// multi-threaded timing. Linux only (thread affinity); skipped with fewer than two CPUs; the
+// counter `pinned` is 0 if a thread could not be pinned (then both may share one core).
 #include <benchmark/benchmark.h>
 #include <pthread.h>
 #include <sched.h>
@@ -32,9 +33,9 @@ void BM_CoreRoundTrip(benchmark::State& state) {
   }
   constexpr long kTrips = 100000;
   alignas(64) std::atomic<long> flag{0};
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, echo_pinned{false};
   std::thread echo([&] {
-    pin_to(cpus[1]);
+    echo_pinned = pin_to(cpus[1]);
     long next = 1;
     while (!done.load(std::memory_order_acquire)) {
       if (flag.load(std::memory_order_acquire) == next) {
@@ -43,7 +44,7 @@ void BM_CoreRoundTrip(benchmark::State& state) {
       }
     }
   });
-  pin_to(cpus[0]);
+  const bool pinned = pin_to(cpus[0]);
   long v = 0;
   double seconds = 0;
   for (auto _ : state) {
@@ -65,6 +66,7 @@ void BM_CoreRoundTrip(benchmark::State& state) {
   state.counters["ns_per_round_trip"] = 1e9 * seconds / double(state.iterations() * kTrips);
   state.counters["cpu_a"] = cpus[0];
   state.counters["cpu_b"] = cpus[1];
+  state.counters["pinned"] = pinned && echo_pinned;
 }
 BENCHMARK(BM_CoreRoundTrip)->Name("CoreLatency/round_trip")->UseManualTime()->Unit(benchmark::kMicrosecond);
 }  // namespace
