@@ -8,8 +8,8 @@
 // The forces are computed in the membrane force pass (cell_forces.hpp); this file keeps
 //   membrane_volume: one thread per membrane, a serial sum over its triangles in index order
 //                    (deterministic for any thread count); reads 9 reals per triangle; for the
-//                    volume ramp, which needs V before the first force pass (the flip sweep
-//                    sums V in its own launch, bond_flip.hpp, in the same order).
+//                    volume ramp, which needs V before the first force pass (the force pass
+//                    and the flip sweep sum V per block of triangles, membrane_team.hpp).
 #include "kernels/membrane/topology_rebuild.hpp"
 
 namespace mpcflow::membrane {

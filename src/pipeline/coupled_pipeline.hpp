@@ -259,9 +259,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     if (!resume) {
       // a new run from this state: the network (if the old run froze one) stays and the new
       // scene's k_el applies, as kappa and the other model keys do (the standalone pipeline alike)
-      auto c = dyn_->counters();
-      c.k_el = section_.k_el;
-      dyn_->restore(c);
+      dyn_->set_spring_constant(section_.k_el);
       return;
     }
     const auto c = r.get<int64_t>("coupling.counts");

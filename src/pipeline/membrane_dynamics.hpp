@@ -65,10 +65,7 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     step_ = c.step;
     ramp_.restore(c.v_start, c.v_target);
     m_.spring_network = c.spring_network;
-    m_.k_el = c.k_el;
-    forces_.set_model(m_);
-    integrator_.set_model(m_);
-    flips_.set_model(m_);
+    set_spring_constant(c.k_el);  // hands the model, bond length and network included, to the stages
   }
   // Proposals and acceptances summed over all sweeps.
   const membrane::FlipCount& flips() const { return flips_.total(); }
@@ -109,15 +106,21 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     finish_step(s);
   }
 
+  // The network's spring constant (a model key: a run continued from another run's state takes
+  // its own scene's; the network itself, frozen or not, comes with the state).
+  void set_spring_constant(double k_el) {
+    m_.k_el = k_el;
+    forces_.set_model(m_);
+    integrator_.set_model(m_);
+    flips_.set_model(m_);
+  }
+
   // Freezes the current bonds as the RBC network and switches its forces on (the RBC of a
   // scene gets its network on the relaxed fluid shape, which is then its stress-free shape).
   void enable_spring_network(MembraneState<Real, Space>& s, double k_el) {
     s.freeze_spring_network();
     m_.spring_network = true;
-    m_.k_el = k_el;
-    forces_.set_model(m_);
-    integrator_.set_model(m_);
-    flips_.set_model(m_);
+    set_spring_constant(k_el);
     compute_forces(s);
   }
 

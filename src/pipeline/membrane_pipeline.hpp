@@ -99,9 +99,7 @@ template <class Real, class Exec> class MembranePipeline final : public Pipeline
     if (resume) return load_records(r);
     // a new run from this state: the network (if the old run froze one) stays, the new scene's
     // k_el applies, and its records (time series, snapshots) start here
-    auto c = dyn_->counters();
-    c.k_el = section_.k_el;
-    dyn_->restore(c);
+    dyn_->set_spring_constant(section_.k_el);
     network_pending_ = section_.model == "rbc" && !network_on;
     last_step_ = r.scalar<int64_t>("run.origin") + r.scalar<int64_t>("run.steps_done");
     snapshots_.clear();
