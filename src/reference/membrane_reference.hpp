@@ -38,6 +38,11 @@ double tether_repulsion_reference(double r, const RefTether& p, double& du);
 RefForces cross_membrane_force_reference(const RefMesh& m, const RefTether& p, double Lz);
 RefForces bending_force_reference(const RefMesh& m, double kappa);
 std::vector<double> membrane_volume_reference(const RefMesh& m);
+// membrane_team.hpp: threads per membrane (device: a block of 128), and per membrane the sum of
+// its triangles' terms per block of 8 triangles, then over the blocks (float and double).
+int membrane_team_size_reference(bool device, int concurrency, int n_membranes);
+template <class Real>
+std::vector<Real> blocked_triangle_sums_reference(const std::vector<Real>& terms, const std::vector<int>& triangle_offset);
 RefForces area_volume_force_reference(const RefMesh& m, double k_S, double S0, double k_V,
                                       const std::vector<double>& V0);
 RefForces spring_network_force_reference(const std::vector<Vec>& x, const std::vector<std::array<int, 2>>& springs,
