@@ -233,11 +233,15 @@ def observables(r):
     o["dimple"] = ratio(o["ldmp"], o["lmax"])
     # the dimple from the rim's mean height (docs/physics.md §8); runs before it have none
     o["dimple_rim"] = value_error(j, "membrane", "ldmp_rim_over_lmax") if "ldmp_rim_over_lmax" in j["membrane"] else None
+    # the density maximum beside the membrane (the paper's footnote: ~+50% at the dimple at 218, M = 10)
+    ff = j.get("flow_field", {})
+    o["density_excess"] = value_error(j, "flow_field", "density_excess_near_membrane") if "density_excess_near_membrane" in ff else None
     return o
 
 
-def fmt_rim(o):
-    return f"; ldmp/lmax from the rim's mean height {fmt(o['dimple_rim'])}" if o.get("dimple_rim") else ""
+def fmt_extras(o):
+    rim = f"; ldmp/lmax from the rim's mean height {fmt(o['dimple_rim'])}" if o.get("dimple_rim") else ""
+    return rim + (f"; density excess beside the membrane {fmt(o['density_excess'])}" if o.get("density_excess") else "")
 
 
 def fmt(ve, digits=3):
@@ -262,7 +266,7 @@ def check(runs):
               f"{fmt(o['dimple']):16s} {fmt(o['HT_over_HD']):16s} {fmt(o['dP_over_vm']):14s} {o['leak_per_bounce']:.2g} "
               f"({o['leak_count']:.0f} of {o['leak_bounces']:.3g})")
         print(f"{'':8s} shape classes over the samples: {o['fractions']}; azimuthal spread {fmt(o['spread'])}"
-              f" (axisymmetric below 0.15){fmt_rim(o)}")
+              f" (axisymmetric below 0.15){fmt_extras(o)}")
     failed = []
 
     def crit(ok, what):

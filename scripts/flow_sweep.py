@@ -16,7 +16,9 @@ stages in OUT/NAME-sS-vFLOW, and --jobs N runs N of these sweeps at once (N x --
 the trajectories a stochastic transition needs (scripts/escape_times.py OUT/NAME-s*-vFLOW). Each stage runs --warmup steps (the transient
 into the new flow, not sampled) and --steps sampled steps. The table gives per stage the
 measured vm tau / Rcap, the shape classes over the samples, lmax / (2 rmax), ldmp / lmax, the
-azimuthal spread, HT/HD, dP_ves / vm (block-averaged errors from summary.json) and the leaks.
+azimuthal spread, HT/HD, dP_ves / vm (block-averaged errors from summary.json), the leaks, the dimple
+from the rim's mean height and the density excess beside the membrane (the paper: ~+50% at the
+parachute's dimple at 218).
 With two or more seeds an ensemble table follows: per flow the mean over the seeds' runs and its
 standard error from their scatter (the paper's error bars come from three or four independent
 runs), beside the mean block error of one run, and the seeds' shape classes.
@@ -71,13 +73,13 @@ def table(runs):
         classes = ", ".join(f"{k} {v:.2f}" for k, v in sorted(o["fractions"].items(), key=lambda kv: -kv[1]))
         print(f"{r['name']:18s} {acc.fmt(o['vm_tau_over_Rcap']):17s} {acc.fmt(o['aspect']):16s} {acc.fmt(o['dimple']):16s} "
               f"{acc.fmt(o['spread']):16s} {acc.fmt(o['HT_over_HD']):16s} {acc.fmt(o['dP_over_vm']):14s} "
-              f"{o['leak_count']:.0f}/{o['leak_bounces']:.3g}, {classes}{acc.fmt_rim(o)}")
+              f"{o['leak_count']:.0f}/{o['leak_bounces']:.3g}, {classes}{acc.fmt_extras(o)}")
     return (2 if missing else 0), observed
 
 
 ENSEMBLE = (("vm tau/Rcap", "vm_tau_over_Rcap"), ("lmax/(2rmax)", "aspect"), ("ldmp/lmax", "dimple"),
             ("ldmp/lmax from the rim", "dimple_rim"), ("spread", "spread"), ("HT/HD", "HT_over_HD"),
-            ("dP/vm", "dP_over_vm"))
+            ("dP/vm", "dP_over_vm"), ("density excess", "density_excess"))
 
 
 def mean_sem(xs):

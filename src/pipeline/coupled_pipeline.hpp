@@ -212,7 +212,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
               << named("membrane.0.lmax") << ',' << named("membrane.0.rmax") << ',' << named("membrane.0.ldmp") << ','
               << named("membrane.0.h_front") << ',' << named("membrane.0.h_rear") << ',' << sh.shape_class << ','
               << counts_.bounces << ',' << counts_.leaks << ',' << counts_.not_restored << ',' << dyn_->flips().accepted
-              << ',' << named("membrane.0.ldmp_rim") << '\n';
+              << ',' << named("membrane.0.ldmp_rim") << ',' << named("membrane.0.azimuthal_spread") << '\n';
     });
     return out;
   }
@@ -227,7 +227,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   void write_outputs(const std::string& dir) const override {
     io::write_file_atomic(dir + "/coupled_timeseries.csv",
                           "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,lmax,rmax,ldmp,h_front,"
-                          "h_rear,shape_class,bounces,leaks,leaks_not_restored,flips_accepted,ldmp_rim\n" + series_.str());
+                          "h_rear,shape_class,bounces,leaks,leaks_not_restored,flips_accepted,ldmp_rim,azimuthal_spread\n" + series_.str());
     snapshots_.write(dir);
     if (trace_) trace_->write(dir);
     write_membrane_snapshot(dir, snapshot(last_step_));
