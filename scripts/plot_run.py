@@ -45,6 +45,7 @@ def read_csv(path):
 MEMBRANE_PANELS = [(("reduced_volume",), "$V^*$"), (("asphericity",), "asphericity"),
                    (("lmax", "rmax", "ldmp"), "$l_{max}$, $r_{max}$, $l_{dmp}$"),
                    (("h_front", "h_rear"), "mean curvature"),
+                   (("azimuthal_spread",), "rim spread\n(< 0.15: axisym.)"),
                    (("vves", "vsol"), "$v_{ves}$, $v_{sol}$"), (("bending_energy",), "$E_b$")]
 
 
