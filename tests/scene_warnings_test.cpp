@@ -68,6 +68,30 @@ TEST(SceneWarnings, MembraneSubstepNearItsLimit) {
   EXPECT_FALSE(find(scene_warnings(load_scene(vesicle, {"membrane.dt=0.05", "membrane.substeps=2"}, "")), "membrane_substep").has_value());
 }
 
+// The tether's stiffness ~ k_b / b^2 sets a step limit ~ b. Nominal bond b = sqrt(A / (sqrt(3)/4
+// (2N - 4))): 0.9715 at N = 500, 0.4850 at N = 2000 (A = 407). The coupled default substeps keep
+// h / n <= 0.0086 min(1, b): 3 and 6 at h = 0.025 (0.025 / (0.0086 * 0.4850) = 5.99); the warning
+// fires above 0.012 b, at N = 2000 from 0.00582, so 3 substeps (0.00833) are flagged and 5 asked
+// for (N = 2000 at 3 substeps stopped within 2000-3600 collision steps, bench/RESULTS.md).
+TEST(SceneWarnings, MembraneSubstepAboveItsBondLimit) {
+  const char* rbc = MPCFLOW_SOURCE_DIR "/configs/rbc_parachute.toml";
+  const Scene s500 = load_scene(rbc, {}, "");
+  EXPECT_EQ(s500.membrane.substeps, 3);
+  EXPECT_FALSE(find(scene_warnings(s500), "membrane_substep_bond").has_value());
+  const Scene s2000 = load_scene(rbc, {"membrane.vertices=2000"}, "");
+  EXPECT_EQ(s2000.membrane.substeps, 6);
+  EXPECT_FALSE(find(scene_warnings(s2000), "membrane_substep_bond").has_value());
+  const auto x = find(scene_warnings(load_scene(rbc, {"membrane.vertices=2000", "membrane.substeps=3"}, "")),
+                      "membrane_substep_bond");
+  ASSERT_TRUE(x.has_value());
+  EXPECT_NEAR(x->values.at("bond_length"), 0.4850, 1e-4);
+  EXPECT_NEAR(x->values.at("limit"), 0.012 * 0.4850, 1e-6);
+  EXPECT_NE(x->message.find("membrane.substeps to >= 5"), std::string::npos) << x->message;
+  // the standalone relaxation scene at its dt = 0.01 (0.0103 b at N = 500) is not flagged
+  EXPECT_FALSE(find(scene_warnings(load_scene(vesicle, {}, "")), "membrane_substep_bond").has_value());
+  EXPECT_TRUE(find(scene_warnings(load_scene(vesicle, {"membrane.vertices=2000"}, "")), "membrane_substep_bond").has_value());
+}
+
 TEST(MemoryEstimate, RejectsWhatTheMachineCannotHold) {
   const Scene s = capillary();
   const int64_t need = estimate_memory_bytes(s, 2);

@@ -81,6 +81,15 @@ std::vector<SceneWarning> scene_warnings(const Scene& s) {
                                              "); velocity Verlet is unstable from 2: lower membrane.dt or raise membrane.substeps to >= " +
                                              std::to_string(int64_t(std::ceil(omega * m.dt / verlet_margin))),
                      {{"omega_dt", w_dt}, {"stability_limit", 2.0}, {"substep", h}, {"omega", omega}}});
+    const double b = nominal_bond_length(m), h_bond = kStableStepPerBond * b;
+    if (h > h_bond)
+      out.push_back({"membrane_substep_bond", "membrane substep " + num(h) + " is above " + num(kStableStepPerBond) +
+                                                  " b = " + num(h_bond) + " (b = " + num(b) + ", the mean bond of " +
+                                                  std::to_string(m.vertices) + " vertices on area " + num(m.area) +
+                                                  "; the tether stiffness ~ k_b / b^2): the membrane is likely to go unstable; "
+                                                  "raise membrane.substeps to >= " +
+                                                  std::to_string(int64_t(std::ceil(m.dt / h_bond - 1e-9))),
+                     {{"substep", h}, {"limit", h_bond}, {"bond_length", b}}});
   }
   return out;
 }
