@@ -105,7 +105,8 @@ TEST(PhysicsPoiseuille, VirtualParticlesRemoveSlip) {
 
 // With the MBS thermostat the temperature stays at kBT in strongly driven flow (viscous heating
 // rate rho g^2 R^2 / (8 eta) per volume, large at g = 0.05); the time average over 3000 steps
-// must be within 1%. Without thermostat the same flow heats measurably.
+// must be within 1%. Without thermostat the same flow heats measurably (here mostly by the mirror
+// images of the wall, which heat even a fluid at rest, docs/physics.md §2).
 TEST(PhysicsPoiseuille, ThermostatHoldsTemperatureInDrivenFlow) {
   const auto on = run(cylinder, {"solvent.gravity=0.05", "run.warmup=500", "run.steps=3000"});
   EXPECT_NEAR(on.temperature.value, 1.0, 0.01);

@@ -92,6 +92,15 @@ TEST(SceneWarnings, MembraneSubstepAboveItsBondLimit) {
   EXPECT_TRUE(find(scene_warnings(load_scene(vesicle, {"membrane.vertices=2000"}, "")), "membrane_substep_bond").has_value());
 }
 
+// Mirror images without a thermostat heat the fluid (docs/physics.md §2); fill and the
+// thermostat do not.
+TEST(SceneWarnings, MirrorImagesWithoutThermostat) {
+  EXPECT_TRUE(find(scene_warnings(capillary({"solvent.thermostat=\"none\""})), "mirror_heating").has_value());
+  EXPECT_FALSE(find(scene_warnings(capillary({"solvent.thermostat=\"none\"", "wall.virtual_particles=\"fill\""})),
+                    "mirror_heating").has_value());
+  EXPECT_FALSE(find(scene_warnings(capillary()), "mirror_heating").has_value());
+}
+
 TEST(MemoryEstimate, RejectsWhatTheMachineCannotHold) {
   const Scene s = capillary();
   const int64_t need = estimate_memory_bytes(s, 2);

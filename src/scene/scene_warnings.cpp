@@ -44,6 +44,13 @@ double expected_centre_velocity(const Scene& s) {
 
 std::vector<SceneWarning> scene_warnings(const Scene& s) {
   std::vector<SceneWarning> out;
+  // measured (docs/physics.md §2): the R = 8 capillary at rest, 1000 steps without thermostat,
+  // heats at 0.023 kBT per time unit with mirror images, drifts < 0.1% with fill or none
+  if (s.solvent_enabled && s.wall.type != "none" && s.wall.virtual_particles == "mirror" && s.solvent.thermostat == "none")
+    out.push_back({"mirror_heating", "wall.virtual_particles = \"mirror\" with solvent.thermostat = \"none\": the mirror images "
+                                     "are not energy-neutral and heat the fluid (measured: ~0.023 kBT per time unit in the "
+                                     "R = 8 capillary at rest); use solvent.thermostat = \"mbs\", or \"fill\" virtual particles",
+                   {{"heating_per_time", 0.023}}});
   if (s.solvent_enabled && s.flow()) {
     const bool cyl = s.wall.type == "cylinder";
     const double v_centre = expected_centre_velocity(s);
