@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include "kernels/membrane/cell_forces.hpp"
 #include "kernels/walls/no_wall.hpp"
+#include "src/scene/membrane_section.hpp"
 
 namespace mpcflow {
 struct MembraneModel {
@@ -45,7 +46,7 @@ struct MembraneModel {
   double body_force = 0;
   uint64_t seed = 1;
   // The paper's mean bond length for S0: an equilateral triangle of area S0.
-  static double bond_length_for_area(double s0) { return std::sqrt(4.0 * s0 / std::sqrt(3.0)); }
+  static double bond_length_for_area(double s0) { return mpcflow::bond_length_for_area(s0); }
 
   template <class Real> membrane::TetherParams<Real> tether() const {
     const Real b = Real(bond_length);

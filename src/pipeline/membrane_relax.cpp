@@ -6,7 +6,7 @@
 namespace mpcflow {
 MembraneRelaxation membrane_relaxation(const MembraneMesh& start) {
   // the standalone step is stable up to ~0.01 b (tether stiffness ~ k_b / b^2, configs/README.md)
-  return {0.01 * std::min(1.0, mean_bond_length(start)), 1.0};
+  return {kRelaxStepPerBond * std::min(1.0, mean_bond_length(start)), 1.0};
 }
 
 MembraneMesh relax_membrane(const MembraneMesh& start, const MembraneSection& m, double kT, uint64_t seed, int steps) {

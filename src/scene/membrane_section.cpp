@@ -1,5 +1,4 @@
 #include "src/scene/membrane_section.hpp"
-#include <cmath>
 #include <sstream>
 #include "src/scene/toml_reader.hpp"
 
@@ -56,9 +55,5 @@ void parse_membrane_section(TomlReader& in, MembraneSection& m) {
   }
   if (m.model == "rbc" && m.k_el <= 0)
     throw SceneError("scene key 'membrane.k_el' = 0: the rbc model needs a spring constant in (0, 100]");
-}
-
-double nominal_bond_length(const MembraneSection& m) {
-  return std::sqrt(m.area / (std::sqrt(3.0) / 4 * (2.0 * m.vertices - 4)));
 }
 }  // namespace mpcflow

@@ -2,6 +2,7 @@
 // The [membrane] section of a scene (keys in configs/README.md): one closed membrane,
 // fluid vesicle or RBC (fluid bilayer + fixed spring network), standalone with a Langevin
 // thermostat, or coupled to the solvent when the scene has a [solvent] section.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -33,14 +34,18 @@ struct MembraneSection {
 // Reads membrane.* (only when the section is present) and checks the relations between keys.
 void parse_membrane_section(TomlReader& in, MembraneSection& m);
 
+// The side of an equilateral triangle of area s0 (the paper's mean bond length for S0).
+inline double bond_length_for_area(double s0) { return std::sqrt(4.0 * s0 / std::sqrt(3.0)); }
 // The mean bond length b (a) of N vertices triangulating `area` with equilateral triangles:
-// area = (sqrt(3)/4) b^2 (2N - 4). The stable MD step scales with it (docs/physics.md §6).
-double nominal_bond_length(const MembraneSection& m);
+// S0 = area / (2N - 4). The stable MD step scales with it (docs/physics.md §6).
+inline double nominal_bond_length(const MembraneSection& m) { return bond_length_for_area(m.area / (2.0 * m.vertices - 4)); }
 // MD step limits per bond length, the tether/excluded-volume stiffness ~ k_b / b^2 setting
 // omega ~ sqrt(k_b / m) / b (docs/physics.md §6): at N = 500 (b = 0.97) steps of 0.01 (standalone)
 // and h/3 = 0.0083 (coupled) run; at N = 2000 (b = 0.485) 0.005 runs, 0.0083 and 0.01 stop
 // within a few thousand steps. The coupled default keeps h / n_sub <= kSubstepPerBond min(1, b)
 // (3 substeps at h = 0.025, N = 500; 6 at N = 2000); steps above kStableStepPerBond b are warned.
+// The standalone relaxation (Langevin, gamma = 1) steps kRelaxStepPerBond min(1, b).
+constexpr double kRelaxStepPerBond = 0.01;
 constexpr double kSubstepPerBond = 0.0086;
 constexpr double kStableStepPerBond = 0.012;
 }  // namespace mpcflow

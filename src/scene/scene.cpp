@@ -125,15 +125,14 @@ static void parse_mean_velocity(TomlReader& in, Scene& s) {
 
 // A coupled scene (membrane in the solvent): the membrane's integration follows the solvent's
 // collision step h (membrane.dt does not apply) and has no Langevin friction (the collisions are
-// its heat bath). Default substeps: h / n_sub <= kSubstepPerBond min(1, b), b the nominal bond
-// length (3 at h = 0.025 and N = 500, as the engine benchmark runs; 6 at N = 2000).
+// its heat bath). Default substeps (coupled_substeps, once the start mesh is known): see below.
 static void check_coupled_membrane(TomlReader& in, Scene& s) {
   for (const char* key : {"membrane.dt", "membrane.friction", "membrane.kT"})
     if (in.has(key))
       throw SceneError(std::string("scene key '") + key + "': not used in a coupled scene (membrane and solvent: step "
                        "solvent.dt, heat bath the collisions at solvent.kT); allowed: leave it out");
   s.membrane.z = in.real("membrane.z", s.box.lz / (2 * s.membrane.count), Range{0.0, s.box.lz, false, true});
-  if (!in.has("membrane.substeps")) s.membrane.substeps = 0;  // by the bond length, once the start mesh is known
+  if (!in.has("membrane.substeps")) s.membrane.substeps = 0;  // coupled_substeps(s) in load_scene
   s.membrane.dt = s.solvent.dt;
   s.membrane.friction = 0;
   s.membrane.kT = s.solvent.kT;
@@ -263,6 +262,12 @@ static void resolve_initial_mesh(MembraneSection& m, const std::string& scene_pa
   m.vertices = mesh.n_vertices();
 }
 
+// The coupled default: h / n_sub <= kSubstepPerBond min(1, b), b the nominal bond length (3 at
+// h = 0.025 and N = 500, as the engine benchmark runs; 6 at N = 2000).
+static int coupled_substeps(const Scene& s) {
+  return int(std::ceil(s.solvent.dt / (kSubstepPerBond * std::min(1.0, nominal_bond_length(s.membrane))) - 1e-9));
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string& fallback_text) {
   toml::table t;
   try {
@@ -276,9 +281,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   for (const auto& o : overrides) apply_override(t, o);
   Scene s = parse_scene(t);
   if (!s.membrane.initial_mesh.empty()) resolve_initial_mesh(s.membrane, path);
-  if (s.coupled() && s.membrane.substeps == 0)
-    s.membrane.substeps =
-        int(std::ceil(s.solvent.dt / (kSubstepPerBond * std::min(1.0, nominal_bond_length(s.membrane))) - 1e-9));
+  if (s.coupled() && s.membrane.substeps == 0) s.membrane.substeps = coupled_substeps(s);
   if (s.coupled()) check_coupled_start(s);  // throws if the membranes do not fit
   return s;
 }

@@ -14,6 +14,9 @@ constexpr double warmup_decay_times = 5;
 constexpr double block_decay_times = 1.5;
 // Velocity Verlet on a harmonic mode is stable for omega dt < 2; flagged from half of that.
 constexpr double verlet_margin = 1.0;
+// Mirror images without a thermostat (docs/physics.md §2): the R = 8 capillary at rest, 1000
+// steps, heats at this rate (kBT per time unit); fill and none drift < 0.3%.
+constexpr double mirror_heating_rate = 0.023;
 
 double eta_of(const Scene& s) {
   return analysis::srd_theory(s.solvent.density, s.solvent.kT, s.solvent.dt, s.solvent.alpha_deg * M_PI / 180.0).eta;
@@ -44,13 +47,12 @@ double expected_centre_velocity(const Scene& s) {
 
 std::vector<SceneWarning> scene_warnings(const Scene& s) {
   std::vector<SceneWarning> out;
-  // measured (docs/physics.md §2): the R = 8 capillary at rest, 1000 steps without thermostat,
-  // heats at 0.023 kBT per time unit with mirror images, drifts < 0.1% with fill or none
   if (s.solvent_enabled && s.wall.type != "none" && s.wall.virtual_particles == "mirror" && s.solvent.thermostat == "none")
     out.push_back({"mirror_heating", "wall.virtual_particles = \"mirror\" with solvent.thermostat = \"none\": the mirror images "
-                                     "are not energy-neutral and heat the fluid (measured: ~0.023 kBT per time unit in the "
-                                     "R = 8 capillary at rest); use solvent.thermostat = \"mbs\", or \"fill\" virtual particles",
-                   {{"heating_per_time", 0.023}}});
+                                     "are not energy-neutral and heat the fluid (measured: ~" + num(mirror_heating_rate) +
+                                     " kBT per time unit in the R = 8 capillary at rest); use solvent.thermostat = \"mbs\", "
+                                     "or \"fill\" virtual particles",
+                   {{"heating_per_time", mirror_heating_rate}}});
   if (s.solvent_enabled && s.flow()) {
     const bool cyl = s.wall.type == "cylinder";
     const double v_centre = expected_centre_velocity(s);
