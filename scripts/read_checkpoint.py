@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Reads an mpcflow checkpoint (docs/checkpoint.md): name -> array.array (or str for text).
+"""Reads and writes an mpcflow checkpoint (docs/checkpoint.md): name -> array.array (or str for text).
 
     scripts/read_checkpoint.py runs/long/checkpoint          # lists the arrays (checksum verified)
     from read_checkpoint import read_checkpoint; c = read_checkpoint("runs/long/checkpoint")
     x = numpy.asarray(c["solvent.x"]).reshape(3, -1).T      # N x 3 (stored all x, all y, all z)
+    write_checkpoint("start/checkpoint", c)                  # the records in their order, new checksum
 """
 import array
+import os
 import struct
 import sys
 
@@ -43,6 +45,21 @@ def read_checkpoint(path, verify=True):
         at += count * arr.itemsize
         out[name] = arr.tobytes().decode() if kind == 0 else arr
     return out
+
+
+def write_checkpoint(path, records):
+    """Writes records (as read_checkpoint returns them) in their order, then the checksum and the
+    end marker; written to path + ".partial" and renamed, so no half-written checkpoint is left."""
+    kinds = {code: kind for kind, code in TYPES.items()}
+    out = bytearray(b"MPCFCKPT" + struct.pack("<II", 1, len(records)))
+    for name, value in records.items():
+        data = value.encode() if isinstance(value, str) else value.tobytes()
+        kind = 0 if isinstance(value, str) else kinds[value.typecode]
+        out += struct.pack("<H", len(name)) + name.encode() + struct.pack("<BQ", kind, len(value) if kind else len(data)) + data
+    out += struct.pack("<Q", fnv1a(out)) + b"MPCFEND\0"
+    with open(path + ".partial", "wb") as f:
+        f.write(out)
+    os.replace(path + ".partial", path)
 
 
 if __name__ == "__main__":

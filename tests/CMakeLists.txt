@@ -50,6 +50,9 @@ if(MPCFLOW_PYTHON3)
   # scripts/flow_sweep.py: two short stages from a short run's end state
   add_test(NAME flow-sweep COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/flow_sweep_test.py $<TARGET_FILE:mpcflow>)
   set_tests_properties(flow-sweep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # scripts/rotate_checkpoint.py: a short run's end state turned about the axis, and run on
+  add_test(NAME rotate-checkpoint COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/rotate_checkpoint_test.py $<TARGET_FILE:mpcflow>)
+  set_tests_properties(rotate-checkpoint PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   # scripts/escape_times.py: the censored rate estimate, the escape criterion, the command line
   add_test(NAME escape-times COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/escape_times_test.py)
   set_tests_properties(escape-times PROPERTIES TIMEOUT 120)
