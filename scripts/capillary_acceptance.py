@@ -239,11 +239,19 @@ def observables(r):
     # the rear end's tilt (degrees) and the vertices' temperature (docs/physics.md §7-8); runs before them have none
     for k, key in (("rim_tilt", "rim_tilt"), ("vertex_temperature", "vertex_temperature")):
         o[k] = value_error(j, "membrane", key) if key in j["membrane"] else None
+    # the length of the mean tilt vector: ~0 when the shape is axisymmetric on average, however
+    # much each sample tilts (rim_tilt is the mean length of the vectors)
+    o["mean_tilt"] = None
+    if "rim_tilt_x" in j["membrane"]:
+        (x, ex), (y, ey) = (value_error(j, "membrane", k) for k in ("rim_tilt_x", "rim_tilt_y"))
+        m = math.hypot(x, y)
+        o["mean_tilt"] = (m, math.hypot(x * ex, y * ey) / m if m > 0 else math.hypot(ex, ey))
     return o
 
 
 def fmt_extras(o):
     parts = [("ldmp/lmax from the rim's mean height", "dimple_rim"), ("rim tilt (degrees)", "rim_tilt"),
+             ("mean tilt vector's length", "mean_tilt"),
              ("density excess beside the membrane", "density_excess"), ("vertex temperature", "vertex_temperature")]
     return "".join(f"; {label} {fmt(o[key])}" for label, key in parts if o.get(key))
 

@@ -45,7 +45,8 @@ def read_csv(path):
 MEMBRANE_PANELS = [(("reduced_volume",), "$V^*$"), (("asphericity",), "asphericity"),
                    (("lmax", "rmax", "ldmp"), "$l_{max}$, $r_{max}$, $l_{dmp}$"),
                    (("h_front", "h_rear"), "mean curvature"),
-                   (("azimuthal_spread",), "rim spread\n(< 0.15: axisym.)"), (("rim_tilt",), "rim tilt (deg)"),
+                   (("azimuthal_spread",), "rim spread\n(< 0.15: axisym.)"),
+                   (("rim_tilt", "rim_tilt_x", "rim_tilt_y"), "rim tilt (deg)"),
                    (("vertex_temperature",), "vertex $T$"),
                    (("vves", "vsol"), "$v_{ves}$, $v_{sol}$"), (("bending_energy",), "$E_b$")]
 

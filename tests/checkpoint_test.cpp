@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include "src/io/checkpoint.hpp"
+#include "src/io/csv_rows.hpp"
 
 using namespace mpcflow::io;
 
@@ -113,4 +114,13 @@ TEST(Checkpoint, FileWriteKeepsThePreviousOne) {
   EXPECT_FALSE(fs::exists(path + ".partial"));
   EXPECT_THROW(CheckpointReader::open((dir / "missing").string()), CheckpointError);
   fs::remove_all(dir);
+}
+
+// A run resumed by an mpcflow whose time series has more columns: the old rows padded with empty
+// fields to the new header's count, the file rectangular; more fields than the header refused.
+TEST(Checkpoint, TimeSeriesRowsPaddedToTheHeader) {
+  EXPECT_EQ(pad_csv_rows("1,2\n3,4,5\n", "a,b,c"), "1,2,\n3,4,5\n");
+  EXPECT_EQ(pad_csv_rows("", "a,b,c"), "");
+  EXPECT_EQ(pad_csv_rows("7\n", "a"), "7\n");
+  EXPECT_THROW(pad_csv_rows("1,2,3,4\n", "a,b,c"), std::runtime_error);
 }

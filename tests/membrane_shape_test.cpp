@@ -203,6 +203,17 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   // few degrees, the ring is not rigid under the tilt), ~0 for the coaxial body
   EXPECT_NEAR(tilted.rim_tilt, 20.0, 4.0);
   EXPECT_LT(para.rim_tilt, 3.0);
+  // as a vector: turned about x, the +y side of the rim moves forward (z' = y sin + z cos)
+  EXPECT_NEAR(tilted.rim_tilt_y, tilted.rim_tilt, 1e-9 + 0.02 * tilted.rim_tilt);
+  EXPECT_LT(std::fabs(tilted.rim_tilt_x), 0.1 * tilted.rim_tilt);
+  EXPECT_LT(std::hypot(para.rim_tilt_x, para.rim_tilt_y), 3.0);
+  // the tilted cell turned by 90 degrees about the capillary axis: its forward side at -x
+  MembraneMesh quarter = moved(dimpled_bullet(3.5), 20, 0, 0);
+  for (auto& p : quarter.x) p = {1.0 - p[1], -2.0 + p[0], p[2]};
+  const FlowShape turned = flow(quarter);
+  EXPECT_NEAR(turned.rim_tilt, tilted.rim_tilt, 0.02 * tilted.rim_tilt);
+  EXPECT_NEAR(turned.rim_tilt_x, -tilted.rim_tilt, 0.02 * tilted.rim_tilt);
+  EXPECT_LT(std::fabs(turned.rim_tilt_y), 0.1 * tilted.rim_tilt);
   const FlowShape off = flow(moved(dimpled_bullet(3.5), 0, 1, -2 + 2.4));
   EXPECT_NEAR(off.offset, 2.4, 0.05);
   EXPECT_EQ(off.flow_class, "slipper");

@@ -61,6 +61,10 @@ struct FlowShape {
   // tilt of the rear end in degrees: atan of the m = 1 amplitude of the sectors' rear heights over
   // their mean distance from the line (a ring tilted by theta: ~theta); 0 for a body of revolution
   double rim_tilt = 0;
+  // the same as a vector in the xy plane, pointing from the line to the rear rim's forward-most
+  // side: its mean over a run is ~0 for a shape axisymmetric on average, however much each
+  // sample tilts (rim_tilt is a magnitude, > 0 for any fluctuating shape)
+  double rim_tilt_x = 0, rim_tilt_y = 0;
   bool axisymmetric = false;  // about z, by the thresholds of docs/physics.md §8
   std::string flow_class;     // discocyte, slipper, parachute, prolate, stomatocyte, else rest.shape_class
 };

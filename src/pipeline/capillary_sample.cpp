@@ -28,6 +28,8 @@ void add_flow_shape(const MembraneMesh& mesh, int m, const CapillaryAxis& axis, 
       {"offset", f.offset},
       {"azimuthal_spread", f.azimuthal_spread},
       {"rim_tilt", f.rim_tilt},
+      {"rim_tilt_x", f.rim_tilt_x},
+      {"rim_tilt_y", f.rim_tilt_y},
       {"vz", vz}};
   for (const auto& [name, x] : v) out.scalars.push_back({p + name, x});
 }

@@ -26,6 +26,7 @@
 #include "kernels/coupling/overlap_membrane.hpp"
 #include "kernels/coupling/vertex_collision.hpp"
 #include "src/io/checkpoint_views.hpp"
+#include "src/io/csv_rows.hpp"
 #include "src/io/membrane_snapshots.hpp"
 #include "src/pipeline/capillary_sample.hpp"
 #include "src/pipeline/leak_trace.hpp"
@@ -228,7 +229,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
               << named("membrane.0.h_front") << ',' << named("membrane.0.h_rear") << ',' << sh.shape_class << ','
               << counts_.bounces << ',' << counts_.leaks << ',' << counts_.not_restored << ',' << dyn_->flips().accepted
               << ',' << named("membrane.0.ldmp_rim") << ',' << named("membrane.0.azimuthal_spread") << ','
-              << named("membrane.0.vertex_temperature") << ',' << named("membrane.0.rim_tilt") << '\n';
+              << named("membrane.0.vertex_temperature") << ',' << named("membrane.0.rim_tilt") << ','
+              << named("membrane.0.rim_tilt_x") << ',' << named("membrane.0.rim_tilt_y") << '\n';
     });
     return out;
   }
@@ -241,10 +243,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
   void write_outputs(const std::string& dir) const override {
-    io::write_file_atomic(dir + "/coupled_timeseries.csv",
-                          "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,lmax,rmax,ldmp,h_front,"
-                          "h_rear,shape_class,bounces,leaks,leaks_not_restored,flips_accepted,ldmp_rim,azimuthal_spread,"
-                          "vertex_temperature,rim_tilt\n" + series_.str());
+    io::write_file_atomic(dir + "/coupled_timeseries.csv", std::string(kSeriesColumns) + "\n" + series_.str());
     snapshots_.write(dir);
     if (trace_) trace_->write(dir);
     write_membrane_snapshot(dir, snapshot(last_step_));
@@ -282,7 +281,11 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
     const auto c = r.get<int64_t>("coupling.counts");
     if (c.size() != 4) throw io::CheckpointError(r.origin() + ": coupling.counts of another version");
     counts_ = {c[0], c[1], c[2], c[3]};
-    series_.str(r.text("coupling.series_csv"));
+    try {
+      series_.str(io::pad_csv_rows(r.text("coupling.series_csv"), kSeriesColumns));
+    } catch (const std::runtime_error& e) {
+      throw io::CheckpointError(r.origin() + ": " + e.what());
+    }
     series_.seekp(0, std::ios::end);
     snapshots_.load(r, ms_.to_mesh());
   }
@@ -485,6 +488,11 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   }
 
  private:
+  // coupled_timeseries.csv's columns (the rows of sample() in this order)
+  static constexpr const char* kSeriesColumns =
+      "step,time,temperature,vves,vsol,vz_all,reduced_volume,asphericity,lmax,rmax,ldmp,h_front,h_rear,shape_class,"
+      "bounces,leaks,leaks_not_restored,flips_accepted,ldmp_rim,azimuthal_spread,vertex_temperature,rim_tilt,"
+      "rim_tilt_x,rim_tilt_y";
   // Fenced stage timing on every call (host backends: free; a device build would sample it as
   // SolventPipeline does).
 
