@@ -53,6 +53,9 @@ if(MPCFLOW_PYTHON3)
   # scripts/rotate_checkpoint.py: a short run's end state turned about the axis, and run on
   add_test(NAME rotate-checkpoint COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/rotate_checkpoint_test.py $<TARGET_FILE:mpcflow>)
   set_tests_properties(rotate-checkpoint PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  # scripts/tilt_statistics.py: the tilt vector's statistics on series of known law
+  add_test(NAME tilt-statistics COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tilt_statistics_test.py)
+  set_tests_properties(tilt-statistics PROPERTIES TIMEOUT 120)
   # scripts/escape_times.py: the censored rate estimate, the escape criterion, the command line
   add_test(NAME escape-times COMMAND ${MPCFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/escape_times_test.py)
   set_tests_properties(escape-times PROPERTIES TIMEOUT 120)

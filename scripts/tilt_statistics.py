@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Is a cell in the capillary axisymmetric on average, or does it hold a tilt? From the tilt vector
+of the rear end (`rim_tilt_x`, `rim_tilt_y` of coupled_timeseries.csv, docs/physics.md §8) over the
+sampled steps of one or more runs:
+
+    scripts/tilt_statistics.py runs/rot/rot-s1-v232 runs/rot/rot-s2-v232 ...
+
+Per run: the mean length <|t|> (what summary.json's rim_tilt is) and the length of the mean
+vector |<t>|, with block errors; the ratio <|t|^2> / <|t|>^2; the correlation time of the vector
+(its autocorrelation <t(0).t(s)> / <|t|^2> falling to 1/e, in steps). A bell axisymmetric on
+average, fluctuating about the axis as a 2D Gaussian, has <|t|>^2 = (pi / 4) <|t|^2>, i.e. the
+ratio 4 / pi = 1.27, and |<t>| -> 0 over runs much longer than the correlation time; a tilted
+steady state with a wandering direction has a ratio near 1 (a ring). Over the runs, which are
+independent: the ratio of their last samples' lengths and how often that many samples of a
+centred 2D Gaussian give that ratio or less (Monte Carlo, fixed seed).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+GAUSSIAN_RATIO = 4 / math.pi
+
+
+def read_run(run):
+    """(steps, tilt vectors N x 2) over the run's sampled steps."""
+    with open(os.path.join(run, "summary.json")) as f:
+        sampled = int(json.load(f)["sampled_steps"])
+    with open(os.path.join(run, "coupled_timeseries.csv")) as f:
+        rows = list(csv.DictReader(f))
+    if not rows or "rim_tilt_x" not in rows[0]:
+        raise ValueError(f"{run}: coupled_timeseries.csv has no rim_tilt_x (a run before the tilt vector, or no capillary)")
+    rows = [r for r in rows if r["rim_tilt_x"] != ""]  # rows of an older mpcflow, padded on a resume
+    last = int(rows[-1]["step"])
+    rows = [r for r in rows if int(r["step"]) > last - sampled]
+    if len(rows) < 4:
+        raise ValueError(f"{run}: {len(rows)} samples of the tilt vector in the sampled steps; at least 4 needed")
+    steps = np.array([int(r["step"]) for r in rows])
+    return steps, np.array([[float(r["rim_tilt_x"]), float(r["rim_tilt_y"])] for r in rows])
+
+
+def block_error(x, blocks):
+    """Standard error of the mean of x from `blocks` contiguous blocks."""
+    parts = np.array_split(np.asarray(x, float), blocks)
+    means = np.array([p.mean() for p in parts])
+    return means.std(ddof=1) / math.sqrt(blocks)
+
+
+def correlation_steps(steps, t):
+    """Lag (in steps) at which <t(0).t(s)> / <|t|^2> first falls below 1/e; None if never within the run."""
+    n = len(t)
+    norm = float((t * t).sum(axis=1).mean())
+    for lag in range(1, n // 2):
+        c = float((t[:-lag] * t[lag:]).sum(axis=1).mean()) / norm
+        if c < math.exp(-1):
+            return int(steps[lag] - steps[0])
+    return None
+
+
+def run_statistics(steps, t, blocks):
+    length = np.hypot(t[:, 0], t[:, 1])
+    mean = t.mean(axis=0)
+    ex, ey = block_error(t[:, 0], blocks), block_error(t[:, 1], blocks)
+    m = math.hypot(*mean)
+    return {
+        "samples": len(t),
+        "mean_length": (float(length.mean()), block_error(length, blocks)),
+        "mean_vector_length": (m, math.hypot(mean[0] * ex, mean[1] * ey) / m if m > 0 else math.hypot(ex, ey)),
+        "ratio": float((length**2).mean() / length.mean()**2),
+        "correlation_steps": correlation_steps(steps, t),
+    }
+
+
+def gaussian_fraction(ratio, n, draws=200000, seed=1):
+    """How often n lengths of a centred 2D Gaussian give <|t|^2> / <|t|>^2 <= ratio."""
+    x = np.random.default_rng(seed).normal(size=(draws, n, 2))
+    r = np.hypot(x[..., 0], x[..., 1])
+    return float(((r**2).mean(axis=1) / r.mean(axis=1)**2 <= ratio).mean())
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="RUN", help="finished coupled runs in a capillary")
+    ap.add_argument("--blocks", type=int, default=6, help="blocks for the error bars (default 6)")
+    args = ap.parse_args()
+    if args.blocks < 2:
+        sys.exit(f"tilt_statistics: --blocks {args.blocks}: at least 2 are needed for an error")
+    last = []
+    print(f"{'run':32s} {'samples':>7s} {'<|t|> (deg)':>16s} {'|<t>| (deg)':>16s} {'ratio':>6s} {'corr. steps':>11s}")
+    for run in args.runs:
+        try:
+            steps, t = read_run(run)
+        except (OSError, ValueError, KeyError) as e:
+            sys.exit(f"tilt_statistics: {e}")
+        s = run_statistics(steps, t, min(args.blocks, len(t)))
+        corr = s["correlation_steps"]
+        print(f"{os.path.basename(os.path.normpath(run)):32s} {s['samples']:7d} "
+              f"{s['mean_length'][0]:7.2f} +- {s['mean_length'][1]:5.2f} {s['mean_vector_length'][0]:7.2f} +- "
+              f"{s['mean_vector_length'][1]:5.2f} {s['ratio']:6.3f} {corr if corr is not None else '> run/2':>11}")
+        last.append(float(np.hypot(*t[-1])))
+    print(f"(a 2D Gaussian about the axis: ratio {GAUSSIAN_RATIO:.3f}; a ring: ~1)")
+    if len(last) >= 2:
+        r = np.asarray(last)
+        ratio = float((r**2).mean() / r.mean()**2)
+        print(f"over the {len(r)} runs' last samples: <|t|> {r.mean():.2f} deg, ratio {ratio:.3f}; "
+              f"{len(r)} samples of a centred 2D Gaussian give that or less in {100 * gaussian_fraction(ratio, len(r)):.1f}% of draws")
+
+
+if __name__ == "__main__":
+    main()
