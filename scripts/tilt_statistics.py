@@ -8,11 +8,13 @@ sampled steps of one or more runs:
 Per run: the mean length <|t|> (what summary.json's rim_tilt is) and the length of the mean
 vector |<t>|, with block errors; the ratio <|t|^2> / <|t|>^2; the correlation time of the vector
 (its autocorrelation <t(0).t(s)> / <|t|^2> falling to 1/e, in steps). A bell axisymmetric on
-average, fluctuating about the axis as a 2D Gaussian, has <|t|>^2 = (pi / 4) <|t|^2>, i.e. the
-ratio 4 / pi = 1.27, and |<t>| -> 0 over runs much longer than the correlation time; a tilted
-steady state with a wandering direction has a ratio near 1 (a ring). Over the runs, which are
-independent: the ratio of their last samples' lengths and how often that many samples of a
-centred 2D Gaussian give that ratio or less (Monte Carlo, fixed seed).
+average, held by a restoring torque linear in the tilt, fluctuates about the axis as a 2D
+Gaussian: <|t|>^2 = (pi / 4) <|t|^2>, the ratio 4 / pi = 1.27, and |<t>| -> 0 over runs much
+longer than the correlation time. A held tilt whose direction wanders (a ring) gives ~1; no
+restoring torque out to some angle (tilts uniform in a disc) 1.125. Over the runs, which are
+independent (from a coaxial start the Gaussian holds at any time): the ratio of their last
+samples' lengths and how often that many samples of a centred 2D Gaussian give that ratio or
+less (Monte Carlo, fixed seed).
 """
 import argparse
 import csv
