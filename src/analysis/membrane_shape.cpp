@@ -307,7 +307,8 @@ std::array<double, 3> rear_tilt(const Sectors& s, int direction) {
       ++n;
     }
   const double a = std::hypot(re, im);
-  if (n < kSectors || a == 0) return {0, 0, 0};  // a sector without vertices: no ring to fit
+  // a sector without vertices: no ring to fit; a level rim: no tilt, no direction
+  if (n < kSectors || a == 0) return {0, 0, 0};
   const double deg = std::atan2(2 * a / n, r / n) * 180 / M_PI;
   return {deg, deg * re / a, deg * im / a};
 }
