@@ -31,6 +31,7 @@ import time
 import tomllib
 
 import plot_run  # scripts/plot_run.py: the sliced snapshot of each finished run
+import tilt_statistics  # scripts/tilt_statistics.py: the mean tilt vector's length
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -244,8 +245,7 @@ def observables(r):
     o["mean_tilt"] = None
     if "rim_tilt_x" in j["membrane"]:
         (x, ex), (y, ey) = (value_error(j, "membrane", k) for k in ("rim_tilt_x", "rim_tilt_y"))
-        m = math.hypot(x, y)
-        o["mean_tilt"] = (m, math.hypot(x * ex, y * ey) / m if m > 0 else math.hypot(ex, ey))
+        o["mean_tilt"] = tilt_statistics.vector_length(x, ex, y, ey)
     return o
 
 

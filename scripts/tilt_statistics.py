@@ -25,6 +25,8 @@ import sys
 
 import numpy as np
 
+from membrane_fluidity import block_mean  # mean and error over contiguous blocks
+
 GAUSSIAN_RATIO = 4 / math.pi
 
 
@@ -45,11 +47,11 @@ def read_run(run):
     return steps, np.array([[float(r["rim_tilt_x"]), float(r["rim_tilt_y"])] for r in rows])
 
 
-def block_error(x, blocks):
-    """Standard error of the mean of x from `blocks` contiguous blocks."""
-    parts = np.array_split(np.asarray(x, float), blocks)
-    means = np.array([p.mean() for p in parts])
-    return means.std(ddof=1) / math.sqrt(blocks)
+def vector_length(x, ex, y, ey):
+    """Length of the vector (x, y) and its error from the components' independent errors; at the
+    origin the length of the error vector."""
+    m = math.hypot(x, y)
+    return m, (math.hypot(x * ex, y * ey) / m if m > 0 else math.hypot(ex, ey))
 
 
 def correlation_steps(steps, t):
@@ -65,13 +67,11 @@ def correlation_steps(steps, t):
 
 def run_statistics(steps, t, blocks):
     length = np.hypot(t[:, 0], t[:, 1])
-    mean = t.mean(axis=0)
-    ex, ey = block_error(t[:, 0], blocks), block_error(t[:, 1], blocks)
-    m = math.hypot(*mean)
+    (x, ex), (y, ey) = block_mean(t[:, 0], blocks), block_mean(t[:, 1], blocks)
     return {
         "samples": len(t),
-        "mean_length": (float(length.mean()), block_error(length, blocks)),
-        "mean_vector_length": (m, math.hypot(mean[0] * ex, mean[1] * ey) / m if m > 0 else math.hypot(ex, ey)),
+        "mean_length": tuple(float(v) for v in block_mean(length, blocks)),
+        "mean_vector_length": vector_length(x, ex, y, ey),
         "ratio": float((length**2).mean() / length.mean()**2),
         "correlation_steps": correlation_steps(steps, t),
     }

@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOOL = os.path.join(HERE, "..", "scripts", "rotate_checkpoint.py")
@@ -40,7 +41,7 @@ def main(exe):
         with open(os.path.join(tmp, "copy"), "rb") as f, open(os.path.join(start, "checkpoint"), "rb") as g:
             assert f.read() == g.read(), "read + write changed the checkpoint"
         assert list(q) == list(orig), "records added, dropped or reordered"
-        box = rotate_checkpoint.tomllib.loads(orig["mpcflow.scene"])["box"]
+        box = tomllib.loads(orig["mpcflow.scene"])["box"]
         cx, cy = box["lx"] / 2, box["ly"] / 2
         for name in TURNED:
             (x, y, z), (qx, qy, qz) = xyz(orig[name]), xyz(q[name])
