@@ -293,9 +293,9 @@ double rear_rim_mean(const Sectors& s, int direction) {
 // atan(A1 / r). A ring of radius r tilted by theta has rear heights -r sin(theta) cos(phi - phi0),
 // so A1 ~ r sin(theta) (the sectors' extreme, not their centre, samples it: within a few degrees
 // at 8 sectors); 0 for a body of revolution.
-// The rear end's tilt in degrees and, as a vector of that length, its direction: from the line
+// The rear end's tilt as a vector whose length is that angle in degrees, pointing from the line
 // towards the rear rim's forward-most side (the phase of the m = 1 mode).
-std::array<double, 3> rear_tilt(const Sectors& s, int direction) {
+std::array<double, 2> rear_tilt(const Sectors& s, int direction) {
   double re = 0, im = 0, r = 0;
   int n = 0;
   for (int k = 0; k < kSectors; ++k)
@@ -308,9 +308,9 @@ std::array<double, 3> rear_tilt(const Sectors& s, int direction) {
     }
   const double a = std::hypot(re, im);
   // a sector without vertices: no ring to fit; a level rim: no tilt, no direction
-  if (n < kSectors || a == 0) return {0, 0, 0};
+  if (n < kSectors || a == 0) return {0, 0};
   const double deg = std::atan2(2 * a / n, r / n) * 180 / M_PI;
-  return {deg, deg * re / a, deg * im / a};
+  return {deg * re / a, deg * im / a};
 }
 }  // namespace
 
@@ -325,10 +325,10 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
   f.offset = std::hypot(com[0] - cap.cx, com[1] - cap.cy);
   const Sectors sec = sectors_about(mesh, v0, v1, com);
   f.azimuthal_spread = azimuthal_spread(sec, f.lmax);
-  const std::array<double, 3> tilt = rear_tilt(sec, cap.direction);
-  f.rim_tilt = tilt[0];
-  f.rim_tilt_x = tilt[1];
-  f.rim_tilt_y = tilt[2];
+  const std::array<double, 2> tilt = rear_tilt(sec, cap.direction);
+  f.rim_tilt_x = tilt[0];
+  f.rim_tilt_y = tilt[1];
+  f.rim_tilt = std::hypot(tilt[0], tilt[1]);
   // the same dimple from the rim's mean height: the lowest crossing is z_min + dimple_rear
   if (!f.profile.crossings.empty())
     f.ldmp_rim = std::max(0.0, f.profile.z_min + f.profile.dimple_rear - rear_rim_mean(sec, cap.direction));
