@@ -229,6 +229,10 @@ def observables(r):
         o[k] = value_error(j, "membrane", k)
     o["shape_class"] = est(j, "membrane", "shape_class")
     o["fractions"] = est(j, "membrane", "shape_class_fractions")
+    # the run's judgement of its mean shape's axial symmetry, by which the samples' classes are
+    # counted (docs/physics.md §8); the classes by each sample's own symmetry beside it
+    o["mean_shape"] = j["membrane"].get("mean_shape")
+    o["instantaneous"] = j["membrane"].get("instantaneous_class_fractions")
     o["spread"] = value_error(j, "membrane", "azimuthal_spread")
     o["aspect"] = ratio(o["lmax"], o["rmax"], 2.0)
     o["dimple"] = ratio(o["ldmp"], o["lmax"])
@@ -253,7 +257,11 @@ def fmt_extras(o):
     parts = [("ldmp/lmax from the rim's mean height", "dimple_rim"), ("rim tilt (degrees)", "rim_tilt"),
              ("mean tilt vector's length", "mean_tilt"),
              ("density excess beside the membrane", "density_excess"), ("vertex temperature", "vertex_temperature")]
-    return "".join(f"; {label} {fmt(o[key])}" for label, key in parts if o.get(key))
+    out = "".join(f"; {label} {fmt(o[key])}" for label, key in parts if o.get(key))
+    if a := o.get("mean_shape"):
+        out += (f"; mean shape {'' if a['axisymmetric'] else 'not '}axisymmetric (mean tilt vector "
+                f"{a['tilt_of_mean_deg']:.1f} degrees, limit {a['tilt_limit_deg']:.1f})")
+    return out
 
 
 def fmt(ve, digits=3):
@@ -279,6 +287,8 @@ def check(runs):
               f"({o['leak_count']:.0f} of {o['leak_bounces']:.3g})")
         print(f"{'':8s} shape classes over the samples: {o['fractions']}; azimuthal spread {fmt(o['spread'])}"
               f" (axisymmetric below 0.15){fmt_extras(o)}")
+        if o["instantaneous"]:
+            print(f"{'':8s} classes by each sample's own symmetry: {o['instantaneous']}")
     failed = []
 
     def crit(ok, what):
@@ -295,9 +305,11 @@ def check(runs):
         if r["classes"]:
             crit(o["shape_class"] in r["classes"], f"{n}: shape class {o['shape_class']}, expected {' or '.join(sorted(r['classes']))}")
         if r["base"] == "rbc218":
-            a, d = o["aspect"], o["dimple"]
+            # the dimple's depth from the rim's mean height, as the classes judge it (docs/physics.md
+            # §8); from the lowest vertex beside it
+            a, d = o["aspect"], o["dimple_rim"] or o["dimple"]
             crit(abs(a[0] - 1) <= PARACHUTE_ASPECT_TOL, f"{n}: lmax/(2 rmax) = {fmt(a)} within {PARACHUTE_ASPECT_TOL} of 1")
-            crit(d[0] < 0.5, f"{n}: ldmp/lmax = {fmt(d)} below 0.5")
+            crit(d[0] < 0.5, f"{n}: ldmp/lmax = {fmt(d)} below 0.5 (from the lowest vertex {fmt(o['dimple'])})")
         h = o["HT_over_HD"]
         crit(h[0] < 1, f"{n}: HT/HD = {fmt(h)} below 1 ({(1 - h[0]) / h[1] if h[1] > 0 else float('inf'):.1f} sigma)")
         crit(o["leak_per_bounce"] < LEAK_LIMIT, f"{n}: {o['leak_per_bounce']:.2g} leaks per bounce below {LEAK_LIMIT:g}"

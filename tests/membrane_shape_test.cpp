@@ -249,6 +249,57 @@ TEST(MembraneShape, FlowClassesAlongTheCapillary) {
   EXPECT_EQ(flow(moved(stretched(2.0), 90, 1, -2)).flow_class, "slipper");
 }
 
+// A run judges the axial symmetry from its mean shape, so each sample carries the class it has
+// either way: a bell tilted by 10 degrees (a thermal tilt of the paper's parachute) is a slipper
+// by its own rim spread and a parachute were it axisymmetric on average.
+TEST(MembraneShape, FlowClassIfAxisymmetricAndIfUneven) {
+  const CapillaryAxis cap{1.0, -2.0, 8.0, 1};
+  auto flow = [&](const MembraneMesh& m) { return flow_shape(m, 0, analyse_membrane(m, 0), cap); };
+  const FlowShape tilted = flow(moved(dimpled_bullet(6.0), 10, 1, -2));
+  EXPECT_FALSE(tilted.axisymmetric);
+  EXPECT_EQ(tilted.flow_class, "slipper");
+  EXPECT_EQ(tilted.class_if_uneven, "slipper");
+  EXPECT_EQ(tilted.class_if_axisymmetric, "parachute");
+  const FlowShape coaxial = flow(moved(dimpled_bullet(6.0), 0, 1, -2));
+  EXPECT_EQ(coaxial.flow_class, coaxial.class_if_axisymmetric);
+  EXPECT_EQ(coaxial.class_if_axisymmetric, "parachute");
+  // a cup deeper than half its length is a stomatocyte either way
+  const FlowShape cup = flow(moved(dimpled_bullet(7.0), 10, 1, -2));
+  EXPECT_EQ(cup.class_if_axisymmetric, "stomatocyte");
+  EXPECT_EQ(cup.class_if_uneven, "stomatocyte");
+}
+
+// The dimple's depth is measured from the rim's mean height: the bell of the paper's depth
+// (ldmp / lmax 0.435) with one rim sector pulled back by 1.5 has ldmp / lmax > 0.5 from its
+// lowest vertex, and stays a parachute (were it axisymmetric: one sector moves the spread).
+TEST(MembraneShape, DimpleDepthFromTheRimsMeanHeight) {
+  const CapillaryAxis cap{0.0, 0.0, 8.0, 1};
+  MembraneMesh m = dimpled_bullet(6.0);
+  double lowest = 1e300;
+  for (const auto& p : m.x) lowest = std::min(lowest, p[2]);
+  for (auto& p : m.x)  // the rear-most ring of one 45-degree sector (phi in (0, 45) degrees)
+    if (p[2] < lowest + 0.3 && std::atan2(p[1], p[0]) > 0 && std::atan2(p[1], p[0]) < M_PI / 4) p[2] -= 1.5;
+  const FlowShape f = flow_shape(m, 0, analyse_membrane(m, 0), cap);
+  EXPECT_GT(f.ldmp / f.lmax, 0.5);
+  EXPECT_LT(f.ldmp_rim / f.lmax, 0.5);
+  // one of 8 sectors 1.5 lower: the mean rim 1.5 / 8 lower than the rest, ldmp_rim that much deeper
+  EXPECT_NEAR(f.ldmp - f.ldmp_rim, 1.5 * 7 / 8, 0.3);
+  EXPECT_EQ(f.class_if_axisymmetric, "parachute");
+}
+
+// The mean shape's symmetry: the mean tilt vector's length against asin(0.15 <lmax> / (2 <rmax>)),
+// the centroid's mean distance from the axis against 0.15 Rcap.
+TEST(MembraneShape, MeanAxisymmetryJudgesTheMeanShape) {
+  const double limit = std::asin(0.15 * 11.0 / 12.0) * 180 / M_PI;  // 7.90 degrees
+  const MeanAxisymmetry a = mean_axisymmetry(0.5, 3.0, 4.0, 11.0, 6.0, 8.0);
+  EXPECT_DOUBLE_EQ(a.tilt, 5.0);
+  EXPECT_NEAR(a.limit, limit, 1e-12);
+  EXPECT_TRUE(a.axisymmetric);
+  EXPECT_FALSE(mean_axisymmetry(0.5, 6.0, 6.0, 11.0, 6.0, 8.0).axisymmetric);  // 8.49 degrees
+  EXPECT_FALSE(mean_axisymmetry(1.3, 3.0, 4.0, 11.0, 6.0, 8.0).axisymmetric);  // 1.3 > 0.15 x 8
+  EXPECT_FALSE(mean_axisymmetry(0.0, 0.0, 0.0, 11.0, 0.0, 8.0).axisymmetric);  // no radius: no limit
+}
+
 // The normals the snapshots carry point outwards: on a sphere about the origin n . x ~ |x| for
 // every vertex and every triangle (its centroid), unit length; a flipped triangle is seen.
 TEST(MembraneVtp, NormalsPointOutwards) {

@@ -27,6 +27,18 @@ TEST(RunOutput, CoupledCapillarySummary) {
     for (const auto& f : m["shape_class_fractions"].items()) total += f.value().get<double>();
     EXPECT_NEAR(total, 1.0, 1e-12);
     EXPECT_TRUE(m["shape_class_fractions"].contains(m["shape_class"].get<std::string>()));
+    double instantaneous = 0;
+    for (const auto& f : m["instantaneous_class_fractions"].items()) instantaneous += f.value().get<double>();
+    EXPECT_NEAR(instantaneous, 1.0, 1e-12);
+    // the run's mean shape judged from the block means (membrane_shape.hpp, mean_axisymmetry;
+    // Rcap = 4 in the tiny capillary)
+    const auto& a = m["mean_shape"];
+    auto mean = [&](const char* k) { return m[k]["value"].get<double>(); };
+    const double tilt = std::hypot(mean("rim_tilt_x"), mean("rim_tilt_y"));
+    const double limit = std::asin(std::min(1.0, 0.15 * mean("lmax") / (2 * mean("rmax")))) * 180 / M_PI;
+    EXPECT_NEAR(a["tilt_of_mean_deg"].get<double>(), tilt, 1e-12);
+    EXPECT_NEAR(a["tilt_limit_deg"].get<double>(), limit, 1e-12);
+    EXPECT_EQ(a["axisymmetric"].get<bool>(), mean("offset") < 0.15 * 4 && tilt < limit);
     volume += m["volume"]["value"].get<double>();
   }
   const auto& c = j["capillary"];

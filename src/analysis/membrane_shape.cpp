@@ -202,15 +202,17 @@ namespace {
 // Flow classes (docs/physics.md §8), in order; l = lmax, the z extent.
 //   stomatocyte: a cup deeper than half its length (the paper's parachutes have
 //     ldmp / lmax < 0.5): for a cell axisymmetric about z a dimple along z of at least l / 2 at
-//     either end; for any other cell an invagination (>= 4 crossings of a principal axis line)
-//     whose dimple along the cell's own symmetry axis is at least half its length there; or
+//     either end, the rear one measured from the rim's mean height (ldmp_rim: a dimple's depth
+//     is from its rim, and a rough rim's height is its mean; its lowest vertex is an extreme of
+//     the roughness); for any other cell an invagination (>= 4 crossings of a principal axis
+//     line) whose dimple along the cell's own symmetry axis is at least half its length there; or
 //     >= 4 crossings of the z line. The dimples along z describe a cell only when it is
 //     axisymmetric: the z line through a tilted disc or bowl meets its sheets far from either
 //     end (a disc tilted by 45 degrees has ldmp ~ l / 2), which says nothing of a cavity. The
 //     crossings alone do not make a stomatocyte: a line across a bell through its centroid meets
 //     4 sheets once the dimple exceeds ~0.4 of its length, parachutes included;
 //   parachute: axisymmetric about z, convex front (front dimple < 0.05 l), concave rear
-//     (ldmp >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
+//     (ldmp_rim >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
 //     coaxial discocyte ~0.3);
 //   prolate: the long axis is the unique one, within 20 degrees of z, both ends convex;
 //   discocyte: biconcave along its own short axis (the rest-shape class), in any orientation
@@ -219,7 +221,9 @@ namespace {
 //   otherwise the rest-shape class (oblate, sphere, irregular).
 // Axisymmetric about z: centroid within 0.15 Rcap of the capillary axis, and the azimuthal
 // spread below 0.15 (a bowl tilted by theta has a rim spread ~ 2 rmax sin(theta) / lmax: 0.15
-// at ~7 degrees for the parachute of the tests).
+// at ~7 degrees for the parachute of the tests). That is the sample's own judgement, which a
+// thermal tilt of a few degrees crosses; a run judges it from its mean shape (mean_axisymmetry)
+// and counts each sample's class_if_axisymmetric or class_if_uneven.
 constexpr double kDimple = 0.05, kDeepDimple = 0.5, kParachuteAspect = 0.6, kProlateTilt = 20.0;
 constexpr double kOffset = 0.15, kSpread = 0.15;
 constexpr int kSectors = 8;
@@ -230,11 +234,12 @@ std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, doub
   // A cup deeper than half its length, measured along z for a cell axisymmetric about z and
   // along the cell's own symmetry axis otherwise; any cell the z line pierces 4 times.
   const AxialProfile& own = rest.profile;
-  const bool deep = f.axisymmetric ? std::max(p.dimple_front, p.dimple_rear) >= kDeepDimple * l
+  const bool deep = f.axisymmetric ? std::max(p.dimple_front, f.ldmp_rim) >= kDeepDimple * l
                                    : rest.max_crossings >= 4 &&
                                          std::max(own.dimple_front, own.dimple_rear) >= kDeepDimple * own.length;
   if (p.crossings.size() >= 4 || deep) return "stomatocyte";
-  if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp >= kDimple * l && f.lmax >= kParachuteAspect * 2 * f.rmax)
+  if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp_rim >= kDimple * l &&
+      f.lmax >= kParachuteAspect * 2 * f.rmax)
     return "parachute";
   if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
       p.dimple_rear < kDimple * l)
@@ -332,9 +337,23 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
   // the same dimple from the rim's mean height: the lowest crossing is z_min + dimple_rear
   if (!f.profile.crossings.empty())
     f.ldmp_rim = std::max(0.0, f.profile.z_min + f.profile.dimple_rear - rear_rim_mean(sec, cap.direction));
-  f.axisymmetric = f.offset < kOffset * cap.radius && f.azimuthal_spread < kSpread;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(gyration_tensor(mesh, v0, v1, com));
-  f.flow_class = classify_in_flow(f, rest, std::fabs(eig.eigenvectors()(2, 2)));
+  const double prolate_cos = std::fabs(eig.eigenvectors()(2, 2));
+  for (const bool axisymmetric : {true, false}) {
+    f.axisymmetric = axisymmetric;
+    (axisymmetric ? f.class_if_axisymmetric : f.class_if_uneven) = classify_in_flow(f, rest, prolate_cos);
+  }
+  f.axisymmetric = f.offset < kOffset * cap.radius && f.azimuthal_spread < kSpread;
+  f.flow_class = f.axisymmetric ? f.class_if_axisymmetric : f.class_if_uneven;
   return f;
+}
+
+MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double mean_tilt_y, double mean_lmax,
+                                 double mean_rmax, double rcap) {
+  MeanAxisymmetry a;
+  a.tilt = std::hypot(mean_tilt_x, mean_tilt_y);
+  a.limit = mean_rmax > 0 ? std::asin(std::min(1.0, kSpread * mean_lmax / (2 * mean_rmax))) * 180 / M_PI : 0.0;
+  a.axisymmetric = mean_offset < kOffset * rcap && a.tilt < a.limit;
+  return a;
 }
 }  // namespace mpcflow

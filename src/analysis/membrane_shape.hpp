@@ -47,11 +47,11 @@ struct FlowShape {
   AxialProfile profile;  // along the flow direction through the centroid: front = downstream end
   double lmax = 0;       // extent along z
   double rmax = 0;       // largest distance of a vertex from the capillary axis
-  double ldmp = 0;       // rear dimple depth (profile.dimple_rear): lowest crossing minus z_min
-  // the same from the rim's mean height: lowest crossing minus the mean over the 8 azimuthal
-  // sectors of their rear-most vertex (>= 0; 0 with no crossing). Equal to ldmp for a body of
-  // revolution about z; smaller where the rim is tilted or uneven, whose lowest point alone sets
-  // z_min (the paper's parachutes are axisymmetric, so its ldmp is either)
+  double ldmp = 0;       // rear dimple depth from the lowest vertex (profile.dimple_rear): lowest crossing minus z_min
+  // the rear dimple's depth from the rim's mean height: lowest crossing minus the mean over the
+  // 8 azimuthal sectors of their rear-most vertex (>= 0; 0 with no crossing). Equal to ldmp for a
+  // body of revolution about z; smaller where the rim is tilted or rough, whose lowest point
+  // alone sets z_min. The flow classes judge the depth by this one (docs/physics.md §8)
   double ldmp_rim = 0;
   double offset = 0;     // distance of the centroid from the capillary axis
   // about the z line through the centroid, in 8 azimuthal sectors: the largest of the ranges over
@@ -67,7 +67,21 @@ struct FlowShape {
   double rim_tilt_x = 0, rim_tilt_y = 0;
   bool axisymmetric = false;  // about z, by the thresholds of docs/physics.md §8
   std::string flow_class;     // discocyte, slipper, parachute, prolate, stomatocyte, else rest.shape_class
+  // the class of this sample were the cell judged axisymmetric about z, and were it not: a run
+  // judges that from its mean shape (mean_axisymmetry), not from each sample's thermal tilt
+  std::string class_if_axisymmetric, class_if_uneven;
 };
+// Axial symmetry of a run's mean shape: the centroid's mean distance from the axis below
+// 0.15 Rcap, and the length of the mean rim-tilt vector below the tilt at which a ring of radius
+// <rmax> reaches a rear-height range of 0.15 <lmax> (sin(limit) = 0.15 <lmax> / (2 <rmax>)), the
+// sample's spread threshold applied to the mean shape. Thermal tilts average out of the mean
+// vector; a held tilt does not.
+struct MeanAxisymmetry {
+  double tilt = 0, limit = 0;  // degrees
+  bool axisymmetric = false;
+};
+MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double mean_tilt_y, double mean_lmax,
+                                 double mean_rmax, double rcap);
 // `rest`: analyse_membrane of the same membrane (its rest-shape class and principal axes).
 FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape& rest, const CapillaryAxis& axis);
 // The profile of one membrane along a unit axis (e.g. the capillary axis for the flow classes).

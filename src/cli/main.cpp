@@ -217,9 +217,16 @@ int run_command(RunOptions o) {
       std::cerr << "; eta = " << result.viscosity.value << " +- " << result.viscosity.error << " (theory "
                 << result.eta_theory << "), slip/centre = " << result.slip_velocity.value / result.centre_velocity.value;
     std::cerr << "\n";
-    for (size_t m = 0; m < result.membranes.size(); ++m)
-      std::cerr << "[mpcflow] membrane " << m << ": shape class " << result.membranes[m].shape_class << " (most frequent over "
-                << "the sampled steps), reduced volume " << result.membranes[m].reduced_volume.value << "\n";
+    for (size_t m = 0; m < result.membranes.size(); ++m) {
+      const MembraneResult& x = result.membranes[m];
+      std::cerr << "[mpcflow] membrane " << m << ": shape class " << x.shape_class << " (most frequent over the sampled steps";
+      if (x.mean_axisymmetry)
+        std::cerr << ", the mean shape " << (x.mean_axisymmetry->axisymmetric ? "axisymmetric" : "not axisymmetric")
+                  << ": mean rim tilt " << x.mean_axisymmetry->tilt << " deg, limit " << x.mean_axisymmetry->limit << ")";
+      else
+        std::cerr << ")";
+      std::cerr << ", reduced volume " << x.reduced_volume.value << "\n";
+    }
     std::cerr << "[mpcflow] results in " << o.out << "/\n";
   }
   return success;

@@ -45,6 +45,9 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
                         {"bending_energy", est(x.bending_energy)}, {"shape_class", x.shape_class}};
     for (const auto& [name, e] : x.descriptors) o[name] = est(e);
     for (const auto& [name, f] : x.shape_class_fractions) o["shape_class_fractions"][name] = f;
+    for (const auto& [name, f] : x.instantaneous_class_fractions) o["instantaneous_class_fractions"][name] = f;
+    if (const auto& a = x.mean_axisymmetry)
+      o["mean_shape"] = {{"axisymmetric", a->axisymmetric}, {"tilt_of_mean_deg", a->tilt}, {"tilt_limit_deg", a->limit}};
     o["area"]["target"] = s.membrane.area;
     o["volume"]["target"] = s.membrane.volume;
     // input kappa, and beside it the rigidity the discretised membrane shows where measured

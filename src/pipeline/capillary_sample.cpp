@@ -32,5 +32,7 @@ void add_flow_shape(const MembraneMesh& mesh, int m, const CapillaryAxis& axis, 
       {"rim_tilt_y", f.rim_tilt_y},
       {"vz", vz}};
   for (const auto& [name, x] : v) out.scalars.push_back({p + name, x});
+  out.labels.push_back({p + "class_if_axisymmetric", f.class_if_axisymmetric});
+  out.labels.push_back({p + "class_if_uneven", f.class_if_uneven});
 }
 }  // namespace mpcflow

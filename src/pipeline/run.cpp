@@ -68,9 +68,18 @@ LabelCount count_label(const std::vector<std::string>& values, size_t column, si
   return out;
 }
 
+// The judgement of a capillary run's mean shape from the block means of its descriptors.
+std::optional<MeanAxisymmetry> mean_shape_symmetry(const MembraneResult& r, double rcap) {
+  std::map<std::string, double> mean;
+  for (const auto& [key, e] : r.descriptors) mean[key] = e.value;
+  for (const char* key : {"offset", "rim_tilt_x", "rim_tilt_y", "lmax", "rmax"})
+    if (!mean.count(key)) return std::nullopt;
+  return mean_axisymmetry(mean["offset"], mean["rim_tilt_x"], mean["rim_tilt_y"], mean["lmax"], mean["rmax"], rcap);
+}
+
 std::vector<MembraneResult> membrane_results(const std::vector<NamedEstimate>& scalars,
                                              const std::vector<std::string>& label_names,
-                                             const std::vector<std::string>& labels) {
+                                             const std::vector<std::string>& labels, double rcap) {
   std::vector<MembraneResult> out;
   for (int m = 0;; ++m) {
     const std::string prefix = "membrane." + std::to_string(m) + ".";
@@ -87,12 +96,19 @@ std::vector<MembraneResult> membrane_results(const std::vector<NamedEstimate>& s
       if (!is_basic) r.descriptors.push_back({key, e});
     }
     if (!found) return out;
-    for (size_t k = 0; k < label_names.size(); ++k)
-      if (label_names[k] == prefix + "shape_class") {
-        const LabelCount c = count_label(labels, k, label_names.size());
+    r.mean_axisymmetry = mean_shape_symmetry(r, rcap);
+    const std::string counted =
+        !r.mean_axisymmetry ? "shape_class"
+                            : (r.mean_axisymmetry->axisymmetric ? "class_if_axisymmetric" : "class_if_uneven");
+    for (size_t k = 0; k < label_names.size(); ++k) {
+      if (label_names[k] != prefix + counted && label_names[k] != prefix + "shape_class") continue;
+      const LabelCount c = count_label(labels, k, label_names.size());
+      if (label_names[k] == prefix + counted) {
         r.shape_class = c.most;
         r.shape_class_fractions = c.fractions;
       }
+      if (r.mean_axisymmetry && label_names[k] == prefix + "shape_class") r.instantaneous_class_fractions = c.fractions;
+    }
     out.push_back(std::move(r));
   }
 }
@@ -278,7 +294,7 @@ RunResult RunLoop::result() const {
   res.mean_velocity = analysis::block_average(vzs_, B);
   const NamedSeries named(names_, values_);
   for (const auto& n : names_) res.scalars.push_back({n, analysis::block_average(named.series(n), B)});
-  res.membranes = membrane_results(res.scalars, label_names_, label_values_);
+  res.membranes = membrane_results(res.scalars, label_names_, label_values_, scene.wall.radius);
   res.counters = pipe_.counters();
 
   const auto th = analysis::srd_theory(scene.solvent.density, scene.solvent.kT, scene.solvent.dt,

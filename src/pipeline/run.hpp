@@ -7,6 +7,7 @@
 #include "src/analysis/block_average.hpp"
 #include "src/analysis/capillary_flow.hpp"
 #include "src/analysis/flow_field_map.hpp"
+#include "src/analysis/membrane_shape.hpp"
 #include "src/io/checkpoint.hpp"
 #include "src/pipeline/pipeline.hpp"
 #include "src/scene/scene_warnings.hpp"
@@ -21,12 +22,16 @@ struct ProfileRow {
 };
 using NamedEstimate = std::pair<std::string, analysis::Estimate>;
 // Block averages of one membrane's observables; shape_class is the most frequent class over the
-// samples, shape_class_fractions the fraction of samples in each class.
+// samples, shape_class_fractions the fraction of samples in each class. In a capillary the
+// samples' flow classes are counted as the run's mean shape is judged (mean_axisymmetry): each
+// sample's class had it that symmetry; instantaneous_class_fractions are the classes by each
+// sample's own symmetry.
 struct MembraneResult {
   analysis::Estimate area, volume, reduced_volume, asphericity, bending_energy;
   std::vector<NamedEstimate> descriptors;  // the pipeline's further "membrane.<m>.<name>" scalars, by name
   std::string shape_class;
-  std::vector<std::pair<std::string, double>> shape_class_fractions;
+  std::vector<std::pair<std::string, double>> shape_class_fractions, instantaneous_class_fractions;
+  std::optional<MeanAxisymmetry> mean_axisymmetry;  // in a capillary
 };
 // The vesicle-frame flow field and what is read off it (docs/physics.md §8): the largest Mach
 // number |<v>| / c_s of a bin (lab frame) and the largest density excess rho / rho0 - 1 of the
