@@ -259,8 +259,9 @@ def fmt_extras(o):
              ("density excess beside the membrane", "density_excess"), ("vertex temperature", "vertex_temperature")]
     out = "".join(f"; {label} {fmt(o[key])}" for label, key in parts if o.get(key))
     if a := o.get("mean_shape"):
+        t = a["tilt_of_mean_deg"]
         out += (f"; mean shape {'' if a['axisymmetric'] else 'not '}axisymmetric (mean tilt vector "
-                f"{a['tilt_of_mean_deg']:.1f} degrees, limit {a['tilt_limit_deg']:.1f})")
+                f"{t['value']:.1f} +- {t['error']:.1f} degrees, limit {a['tilt_limit_deg']:.1f})")
     return out
 
 

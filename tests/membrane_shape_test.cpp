@@ -285,19 +285,30 @@ TEST(MembraneShape, DimpleDepthFromTheRimsMeanHeight) {
   // one of 8 sectors 1.5 lower: the mean rim 1.5 / 8 lower than the rest, ldmp_rim that much deeper
   EXPECT_NEAR(f.ldmp - f.ldmp_rim, 1.5 * 7 / 8, 0.3);
   EXPECT_EQ(f.class_if_axisymmetric, "parachute");
+  // tilted by 20 degrees the same rough bell is judged along its own axis, by the same rule: a
+  // slipper, though its dimple from the lowest vertex along that axis passes half its length
+  const MembraneMesh tilted = moved(m, 20, 0, 0);
+  const MembraneShape own = analyse_membrane(tilted, 0);
+  const FlowShape t = flow_shape(tilted, 0, own, cap);
+  EXPECT_GE(own.max_crossings, 4);
+  EXPECT_GT(std::max(own.profile.dimple_front, own.profile.dimple_rear), 0.5 * own.profile.length);
+  EXPECT_LT(t.own_dimple_rim, 0.5 * own.profile.length);
+  EXPECT_EQ(t.class_if_uneven, "slipper");
 }
 
 // The mean shape's symmetry: the mean tilt vector's length against asin(0.15 <lmax> / (2 <rmax>)),
 // the centroid's mean distance from the axis against 0.15 Rcap.
 TEST(MembraneShape, MeanAxisymmetryJudgesTheMeanShape) {
   const double limit = std::asin(0.15 * 11.0 / 12.0) * 180 / M_PI;  // 7.90 degrees
-  const MeanAxisymmetry a = mean_axisymmetry(0.5, 3.0, 4.0, 11.0, 6.0, 8.0);
+  const MeanAxisymmetry a = mean_axisymmetry(0.5, 3.0, 0.5, 4.0, 1.0, 11.0, 6.0, 8.0);
   EXPECT_DOUBLE_EQ(a.tilt, 5.0);
+  EXPECT_NEAR(a.tilt_error, std::hypot(3.0 * 0.5, 4.0 * 1.0) / 5.0, 1e-12);  // along the vector
   EXPECT_NEAR(a.limit, limit, 1e-12);
   EXPECT_TRUE(a.axisymmetric);
-  EXPECT_FALSE(mean_axisymmetry(0.5, 6.0, 6.0, 11.0, 6.0, 8.0).axisymmetric);  // 8.49 degrees
-  EXPECT_FALSE(mean_axisymmetry(1.3, 3.0, 4.0, 11.0, 6.0, 8.0).axisymmetric);  // 1.3 > 0.15 x 8
-  EXPECT_FALSE(mean_axisymmetry(0.0, 0.0, 0.0, 11.0, 0.0, 8.0).axisymmetric);  // no radius: no limit
+  EXPECT_FALSE(mean_axisymmetry(0.5, 6.0, 0, 6.0, 0, 11.0, 6.0, 8.0).axisymmetric);  // 8.49 degrees
+  EXPECT_FALSE(mean_axisymmetry(1.3, 3.0, 0, 4.0, 0, 11.0, 6.0, 8.0).axisymmetric);  // 1.3 > 0.15 x 8
+  EXPECT_FALSE(mean_axisymmetry(0.0, 0.0, 0, 0.0, 0, 11.0, 0.0, 8.0).axisymmetric);  // no radius: no limit
+  EXPECT_DOUBLE_EQ(mean_axisymmetry(0.0, 0.0, 0.3, 0.0, 0.4, 11.0, 6.0, 8.0).tilt_error, 0.5);  // at the origin
 }
 
 // The normals the snapshots carry point outwards: on a sphere about the origin n . x ~ |x| for

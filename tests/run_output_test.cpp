@@ -36,7 +36,8 @@ TEST(RunOutput, CoupledCapillarySummary) {
     auto mean = [&](const char* k) { return m[k]["value"].get<double>(); };
     const double tilt = std::hypot(mean("rim_tilt_x"), mean("rim_tilt_y"));
     const double limit = std::asin(std::min(1.0, 0.15 * mean("lmax") / (2 * mean("rmax")))) * 180 / M_PI;
-    EXPECT_NEAR(a["tilt_of_mean_deg"].get<double>(), tilt, 1e-12);
+    EXPECT_NEAR(a["tilt_of_mean_deg"]["value"].get<double>(), tilt, 1e-12);
+    EXPECT_GE(a["tilt_of_mean_deg"]["error"].get<double>(), 0.0);
     EXPECT_NEAR(a["tilt_limit_deg"].get<double>(), limit, 1e-12);
     EXPECT_EQ(a["axisymmetric"].get<bool>(), mean("offset") < 0.15 * 4 && tilt < limit);
     volume += m["volume"]["value"].get<double>();

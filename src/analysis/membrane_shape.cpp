@@ -205,7 +205,8 @@ namespace {
 //     either end, the rear one measured from the rim's mean height (ldmp_rim: a dimple's depth
 //     is from its rim, and a rough rim's height is its mean; its lowest vertex is an extreme of
 //     the roughness); for any other cell an invagination (>= 4 crossings of a principal axis
-//     line) whose dimple along the cell's own symmetry axis is at least half its length there; or
+//     line) whose dimple along the cell's own symmetry axis (from its rim's mean height too) is at
+//     least half its length there; or
 //     >= 4 crossings of the z line. The dimples along z describe a cell only when it is
 //     axisymmetric: the z line through a tilted disc or bowl meets its sheets far from either
 //     end (a disc tilted by 45 degrees has ldmp ~ l / 2), which says nothing of a cavity. The
@@ -235,8 +236,7 @@ std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, doub
   // along the cell's own symmetry axis otherwise; any cell the z line pierces 4 times.
   const AxialProfile& own = rest.profile;
   const bool deep = f.axisymmetric ? std::max(p.dimple_front, f.ldmp_rim) >= kDeepDimple * l
-                                   : rest.max_crossings >= 4 &&
-                                         std::max(own.dimple_front, own.dimple_rear) >= kDeepDimple * own.length;
+                                   : rest.max_crossings >= 4 && f.own_dimple_rim >= kDeepDimple * own.length;
   if (p.crossings.size() >= 4 || deep) return "stomatocyte";
   if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp_rim >= kDimple * l &&
       f.lmax >= kParachuteAspect * 2 * f.rmax)
@@ -249,18 +249,20 @@ std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, doub
   return rest.shape_class;
 }
 
-// The vertices in kSectors azimuthal sectors about the z line through c: per sector the lowest
-// and highest z, the distances from the line of those two vertices, and the largest distance
+// The vertices in kSectors azimuthal sectors about the line through c along u (the frame e1, e2,
+// u right-handed and orthonormal; azimuth from e1 towards e2): per sector the lowest and highest
+// height along u, the distances from the line of those two vertices, and the largest distance
 // from the line (far < 0: an empty sector).
 struct Sectors {
   std::array<double, kSectors> lo, hi, lo_rho, hi_rho, far;
   double far_max = 0;
 };
-Sectors sectors_about(const MembraneMesh& m, int v0, int v1, const V3& c) {
+Sectors sectors_about(const MembraneMesh& m, int v0, int v1, const V3& c, const V3& e1, const V3& e2, const V3& u) {
   Sectors s;
   s.lo.fill(1e300); s.hi.fill(-1e300); s.far.fill(-1); s.lo_rho.fill(0); s.hi_rho.fill(0);
   for (int i = v0; i < v1; ++i) {
-    const V3 d = pos(m, i) - c;
+    const V3 r = pos(m, i) - c;
+    const V3 d(r.dot(e1), r.dot(e2), r.dot(u));
     const double phi = std::atan2(d[1], d[0]), rho = std::hypot(d[0], d[1]);
     const int k = std::min(kSectors - 1, int((phi + M_PI) / (2 * M_PI) * kSectors));
     if (d[2] < s.lo[k]) { s.lo[k] = d[2]; s.lo_rho[k] = rho; }
@@ -292,6 +294,19 @@ double rear_rim_mean(const Sectors& s, int direction) {
   for (int k = 0; k < kSectors; ++k)
     if (s.far[k] >= 0) { sum += direction >= 0 ? s.lo[k] : -s.hi[k]; ++n; }
   return n > 0 ? sum / n : 0.0;
+}
+
+// The deeper of the two ends' dimples along the profile's own axis, each from its rim's mean
+// height (the sectors about that axis through the centroid): the lowest crossing minus the
+// sectors' mean lowest height, the sectors' mean highest height minus the highest crossing.
+double deeper_rim_dimple(const MembraneMesh& m, int v0, int v1, const V3& c, const AxialProfile& p) {
+  if (p.crossings.empty()) return 0.0;
+  const V3 u(p.axis[0], p.axis[1], p.axis[2]);
+  const V3 a = std::fabs(u[0]) < 0.9 ? V3(1, 0, 0) : V3(0, 1, 0);
+  const V3 e1 = (a - a.dot(u) * u).normalized(), e2 = u.cross(e1);
+  const Sectors s = sectors_about(m, v0, v1, c, e1, e2, u);
+  const double rear = p.crossings.front() - rear_rim_mean(s, 1), front = -rear_rim_mean(s, -1) - p.crossings.back();
+  return std::max({0.0, rear, front});
 }
 // Tilt of the rear end (degrees): the m = 1 Fourier amplitude A1 of the sectors' rear heights
 // over the mean distance r of those rear-most vertices from the line (the rim's radius),
@@ -328,7 +343,8 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
   for (int i = v0; i < v1; ++i) f.rmax = std::max(f.rmax, std::hypot(mesh.x[i][0] - cap.cx, mesh.x[i][1] - cap.cy));
   f.ldmp = f.profile.dimple_rear;
   f.offset = std::hypot(com[0] - cap.cx, com[1] - cap.cy);
-  const Sectors sec = sectors_about(mesh, v0, v1, com);
+  const Sectors sec = sectors_about(mesh, v0, v1, com, V3(1, 0, 0), V3(0, 1, 0), V3(0, 0, 1));
+  f.own_dimple_rim = deeper_rim_dimple(mesh, v0, v1, com, rest.profile);
   f.azimuthal_spread = azimuthal_spread(sec, f.lmax);
   const std::array<double, 2> tilt = rear_tilt(sec, cap.direction);
   f.rim_tilt_x = tilt[0];
@@ -348,10 +364,12 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
   return f;
 }
 
-MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double mean_tilt_y, double mean_lmax,
-                                 double mean_rmax, double rcap) {
+MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double error_x, double mean_tilt_y,
+                                 double error_y, double mean_lmax, double mean_rmax, double rcap) {
   MeanAxisymmetry a;
   a.tilt = std::hypot(mean_tilt_x, mean_tilt_y);
+  // at the origin the error vector's length
+  a.tilt_error = a.tilt > 0 ? std::hypot(mean_tilt_x * error_x, mean_tilt_y * error_y) / a.tilt : std::hypot(error_x, error_y);
   a.limit = mean_rmax > 0 ? std::asin(std::min(1.0, kSpread * mean_lmax / (2 * mean_rmax))) * 180 / M_PI : 0.0;
   a.axisymmetric = mean_offset < kOffset * rcap && a.tilt < a.limit;
   return a;

@@ -53,6 +53,9 @@ struct FlowShape {
   // body of revolution about z; smaller where the rim is tilted or rough, whose lowest point
   // alone sets z_min. The flow classes judge the depth by this one (docs/physics.md §8)
   double ldmp_rim = 0;
+  // along the cell's own symmetry axis (rest.profile), the deeper end's dimple, each end's from
+  // its rim's mean height: the depth of a tilted cup (flow class stomatocyte)
+  double own_dimple_rim = 0;
   double offset = 0;     // distance of the centroid from the capillary axis
   // about the z line through the centroid, in 8 azimuthal sectors: the largest of the ranges over
   // the sectors of the lowest and the highest z (over lmax) and of the largest distance from the
@@ -75,13 +78,13 @@ struct FlowShape {
 // 0.15 Rcap, and the length of the mean rim-tilt vector below the tilt at which a ring of radius
 // <rmax> reaches a rear-height range of 0.15 <lmax> (sin(limit) = 0.15 <lmax> / (2 <rmax>)), the
 // sample's spread threshold applied to the mean shape. Thermal tilts average out of the mean
-// vector; a held tilt does not.
+// vector; a held tilt does not. The tilt's error from the components' (independent) errors.
 struct MeanAxisymmetry {
-  double tilt = 0, limit = 0;  // degrees
+  double tilt = 0, tilt_error = 0, limit = 0;  // degrees
   bool axisymmetric = false;
 };
-MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double mean_tilt_y, double mean_lmax,
-                                 double mean_rmax, double rcap);
+MeanAxisymmetry mean_axisymmetry(double mean_offset, double mean_tilt_x, double error_x, double mean_tilt_y,
+                                 double error_y, double mean_lmax, double mean_rmax, double rcap);
 // `rest`: analyse_membrane of the same membrane (its rest-shape class and principal axes).
 FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape& rest, const CapillaryAxis& axis);
 // The profile of one membrane along a unit axis (e.g. the capillary axis for the flow classes).

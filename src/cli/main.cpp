@@ -222,7 +222,8 @@ int run_command(RunOptions o) {
       std::cerr << "[mpcflow] membrane " << m << ": shape class " << x.shape_class << " (most frequent over the sampled steps";
       if (x.mean_axisymmetry)
         std::cerr << ", the mean shape " << (x.mean_axisymmetry->axisymmetric ? "axisymmetric" : "not axisymmetric")
-                  << ": mean rim tilt " << x.mean_axisymmetry->tilt << " deg, limit " << x.mean_axisymmetry->limit << ")";
+                  << ": mean rim tilt " << x.mean_axisymmetry->tilt << " +- " << x.mean_axisymmetry->tilt_error
+                  << " deg, limit " << x.mean_axisymmetry->limit << ")";
       else
         std::cerr << ")";
       std::cerr << ", reduced volume " << x.reduced_volume.value << "\n";

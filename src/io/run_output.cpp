@@ -47,7 +47,9 @@ nlohmann::json summary_json(const Scene& s, const RunResult& r) {
     for (const auto& [name, f] : x.shape_class_fractions) o["shape_class_fractions"][name] = f;
     for (const auto& [name, f] : x.instantaneous_class_fractions) o["instantaneous_class_fractions"][name] = f;
     if (const auto& a = x.mean_axisymmetry)
-      o["mean_shape"] = {{"axisymmetric", a->axisymmetric}, {"tilt_of_mean_deg", a->tilt}, {"tilt_limit_deg", a->limit}};
+      o["mean_shape"] = {{"axisymmetric", a->axisymmetric},
+                         {"tilt_of_mean_deg", {{"value", a->tilt}, {"error", a->tilt_error}}},
+                         {"tilt_limit_deg", a->limit}};
     o["area"]["target"] = s.membrane.area;
     o["volume"]["target"] = s.membrane.volume;
     // input kappa, and beside it the rigidity the discretised membrane shows where measured

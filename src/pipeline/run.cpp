@@ -70,11 +70,12 @@ LabelCount count_label(const std::vector<std::string>& values, size_t column, si
 
 // The judgement of a capillary run's mean shape from the block means of its descriptors.
 std::optional<MeanAxisymmetry> mean_shape_symmetry(const MembraneResult& r, double rcap) {
-  std::map<std::string, double> mean;
-  for (const auto& [key, e] : r.descriptors) mean[key] = e.value;
+  std::map<std::string, analysis::Estimate> e;
+  for (const auto& [key, x] : r.descriptors) e[key] = x;
   for (const char* key : {"offset", "rim_tilt_x", "rim_tilt_y", "lmax", "rmax"})
-    if (!mean.count(key)) return std::nullopt;
-  return mean_axisymmetry(mean["offset"], mean["rim_tilt_x"], mean["rim_tilt_y"], mean["lmax"], mean["rmax"], rcap);
+    if (!e.count(key)) return std::nullopt;
+  return mean_axisymmetry(e["offset"].value, e["rim_tilt_x"].value, e["rim_tilt_x"].error, e["rim_tilt_y"].value,
+                          e["rim_tilt_y"].error, e["lmax"].value, e["rmax"].value, rcap);
 }
 
 std::vector<MembraneResult> membrane_results(const std::vector<NamedEstimate>& scalars,
