@@ -2,7 +2,9 @@
 """Test of scripts/tilt_statistics.py (tests/CMakeLists.txt: ctest tilt-statistics) on synthetic
 tilt-vector series of known law: a 2D Ornstein-Uhlenbeck process about the axis (ratio 4/pi,
 mean vector ~0, correlation time as set) and a ring of fixed length whose direction diffuses
-(ratio ~1); the sampling window from summary.json, padded rows skipped, bad input refused."""
+(ratio ~1); the sampling window from summary.json, padded rows skipped, bad input refused; --join
+over consecutive windows: the joined mean shape judged as mpcflow judges one run's, the class
+fractions counted from the checkpoints' labels."""
 import json
 import math
 import os
@@ -16,6 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TOOL = os.path.join(HERE, "..", "scripts", "tilt_statistics.py")
 sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
 import tilt_statistics as ts  # noqa: E402
+from read_checkpoint import write_checkpoint  # noqa: E402
 
 EVERY = 50  # steps between samples
 
@@ -38,6 +41,25 @@ def write_run(d, t, warmup_rows=0, padded_rows=0):
             else:
                 x, y = t[k - padded_rows - warmup_rows]
                 f.write(f"{step},{math.hypot(x, y)},{x},{y}\n")
+
+
+def write_window(d, t, first_step, lmax=11.0, rmax=6.0, offset=0.2, radius=8.0):
+    """One window of a joined trajectory: the tilt vectors t from first_step on, constant lmax and
+    rmax, the offset in summary.json, the capillary radius in scene.toml, and a checkpoint whose
+    labels say which branch was counted: class_if_axisymmetric "parachute", class_if_uneven
+    "slipper" in every sample."""
+    os.makedirs(d)
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump({"sampled_steps": len(t) * EVERY, "membrane": {"offset": {"value": offset, "error": 0.0}}}, f)
+    with open(os.path.join(d, "scene.toml"), "w") as f:
+        f.write(f"[wall]\ntype = \"cylinder\"\nradius = {radius}\n")
+    with open(os.path.join(d, "coupled_timeseries.csv"), "w") as f:
+        f.write("step,lmax,rmax,rim_tilt,rim_tilt_x,rim_tilt_y\n")
+        for k, (x, y) in enumerate(t):
+            f.write(f"{first_step + k * EVERY},{lmax},{rmax},{math.hypot(x, y)},{x},{y}\n")
+    names = ["membrane.0.shape_class", "membrane.0.class_if_axisymmetric", "membrane.0.class_if_uneven"]
+    write_checkpoint(os.path.join(d, "checkpoint"), {"run.labels.names": "".join(n + "\n" for n in names),
+                                                     "run.labels.values": "stomatocyte\nparachute\nslipper\n" * len(t)})
 
 
 def ou(rng, n, tau, sigma):
@@ -95,6 +117,32 @@ def main():
         assert r.returncode != 0 and "no rim_tilt_x" in r.stderr, r.stderr
         r = subprocess.run([sys.executable, TOOL, runs[0], "--blocks", "1"], capture_output=True, text=True)
         assert r.returncode != 0 and "--blocks 1" in r.stderr, r.stderr
+        # --join: two windows of one trajectory. A tilt held at 10 degrees in the first and
+        # fluctuating about the axis in the second: the first alone is uneven (10 > asin(0.15 x
+        # 11 / 12) = 7.90 degrees), the two joined have a mean vector of ~5 degrees, axisymmetric
+        held, free = np.tile([10.0, 0.0], (2000, 1)), ou(rng, 2000, 5.0, 3.0)
+        a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
+        write_window(a, held, 1000)
+        write_window(b, free, 1000 + 2000 * EVERY)
+        join = [sys.executable, TOOL, "--join"]
+        r = subprocess.run(join + [a], capture_output=True, text=True)
+        assert r.returncode == 0 and "mean shape not axisymmetric" in r.stdout and "against 7.90" in r.stdout, r.stdout
+        assert "classes slipper 1.000" in r.stdout, r.stdout
+        r = subprocess.run(join + [a, b], capture_output=True, text=True)
+        assert r.returncode == 0 and "mean shape axisymmetric" in r.stdout and "classes parachute 1.000" in r.stdout, r.stdout
+        assert "(2 runs, 4000 samples)" in r.stdout, r.stdout
+        # off the axis by more than 0.15 Rcap: uneven whatever the tilt
+        c = os.path.join(tmp, "c")
+        write_window(c, free, 1000, offset=1.3)
+        r = subprocess.run(join + [c], capture_output=True, text=True)
+        assert "mean shape not axisymmetric" in r.stdout, r.stdout
+        # windows out of order, and a run whose checkpoint has no such labels: refused
+        r = subprocess.run(join + [b, a], capture_output=True, text=True)
+        assert r.returncode != 0 and "consecutive windows in order" in r.stderr, r.stderr
+        write_checkpoint(os.path.join(c, "checkpoint"), {"run.labels.names": "membrane.0.shape_class\n",
+                                                         "run.labels.values": "parachute\n" * len(free)})
+        r = subprocess.run(join + [c], capture_output=True, text=True)
+        assert r.returncode != 0 and "no label membrane.0.class_if_uneven" in r.stderr, r.stderr
     print("tilt_statistics: ok")
 
 
