@@ -294,6 +294,17 @@ TEST(MembraneShape, DimpleDepthFromTheRimsMeanHeight) {
   EXPECT_GT(std::max(own.profile.dimple_front, own.profile.dimple_rear), 0.5 * own.profile.length);
   EXPECT_LT(t.own_dimple_rim, 0.5 * own.profile.length);
   EXPECT_EQ(t.class_if_uneven, "slipper");
+  // the 2:1 prolate along z with the rear-most band of one sector pulled back by 1.5: a dimple of
+  // 1.5 > 0.05 lmax from its lowest vertex, ~1.5 / 8 from the rim's mean; still prolate
+  MembraneMesh pro = stretched(2.0);
+  double rear = 1e300;
+  for (const auto& p : pro.x) rear = std::min(rear, p[2]);
+  for (auto& p : pro.x)
+    if (p[2] < rear + 0.5 && std::atan2(p[1], p[0]) > 0 && std::atan2(p[1], p[0]) < M_PI / 4) p[2] -= 1.5;
+  const FlowShape rough = flow_shape(pro, 0, analyse_membrane(pro, 0), cap);
+  EXPECT_GT(rough.ldmp, 0.05 * rough.lmax);
+  EXPECT_LT(rough.ldmp_rim, 0.05 * rough.lmax);
+  EXPECT_EQ(rough.flow_class, "prolate");
 }
 
 // The mean shape's symmetry: the mean tilt vector's length against asin(0.15 <lmax> / (2 <rmax>)),

@@ -215,7 +215,8 @@ namespace {
 //   parachute: axisymmetric about z, convex front (front dimple < 0.05 l), concave rear
 //     (ldmp_rim >= 0.05 l) and elongated: lmax / (2 rmax) >= 0.6 (the paper's parachutes ~1, a
 //     coaxial discocyte ~0.3);
-//   prolate: the long axis is the unique one, within 20 degrees of z, both ends convex;
+//   prolate: the long axis is the unique one, within 20 degrees of z, both ends convex (the rear
+//     by ldmp_rim);
 //   discocyte: biconcave along its own short axis (the rest-shape class), in any orientation
 //     (the paper's discoids in slow flow are not axisymmetric);
 //   slipper: any other shape that is not axisymmetric about z;
@@ -242,7 +243,7 @@ std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, doub
       f.lmax >= kParachuteAspect * 2 * f.rmax)
     return "parachute";
   if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
-      p.dimple_rear < kDimple * l)
+      f.ldmp_rim < kDimple * l)
     return "prolate";
   if (rest.shape_class == "discocyte") return "discocyte";
   if (!f.axisymmetric) return "slipper";
