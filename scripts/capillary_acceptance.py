@@ -247,7 +247,10 @@ def observables(r):
     # the length of the mean tilt vector: ~0 when the shape is axisymmetric on average, however
     # much each sample tilts (rim_tilt is the mean length of the vectors)
     o["mean_tilt"] = None
-    if "rim_tilt_x" in j["membrane"]:
+    if o["mean_shape"]:
+        t = o["mean_shape"]["tilt_of_mean_deg"]
+        o["mean_tilt"] = (t["value"], t["error"])
+    elif "rim_tilt_x" in j["membrane"]:
         (x, ex), (y, ey) = (value_error(j, "membrane", k) for k in ("rim_tilt_x", "rim_tilt_y"))
         o["mean_tilt"] = tilt_statistics.vector_length(x, ex, y, ey)
     return o
@@ -259,9 +262,8 @@ def fmt_extras(o):
              ("density excess beside the membrane", "density_excess"), ("vertex temperature", "vertex_temperature")]
     out = "".join(f"; {label} {fmt(o[key])}" for label, key in parts if o.get(key))
     if a := o.get("mean_shape"):
-        t = a["tilt_of_mean_deg"]
-        out += (f"; mean shape {'' if a['axisymmetric'] else 'not '}axisymmetric (mean tilt vector "
-                f"{t['value']:.1f} +- {t['error']:.1f} degrees, limit {a['tilt_limit_deg']:.1f})")
+        out += (f"; mean shape {'' if a['axisymmetric'] else 'not '}axisymmetric (mean tilt vector's length "
+                f"against the limit {a['tilt_limit_deg']:.1f} degrees)")
     return out
 
 

@@ -72,9 +72,9 @@ def read_run(run):
 SPREAD, OFFSET = 0.15, 0.15  # membrane_shape.cpp's kSpread and kOffset
 
 
-def mean_shape(runs, rows, membrane=0):
-    """mpcflow's judgement of the joined window's mean shape and the class fractions it counts."""
-    t = tilt_series(rows)[1]
+def mean_shape(runs, rows, t, membrane=0):
+    """mpcflow's judgement of the joined window's mean shape (rows and their tilt vectors t) and the
+    class fractions it counts."""
     lmax, rmax = (np.mean([float(r[k]) for r in rows]) for k in ("lmax", "rmax"))
     tilt = float(np.hypot(*t.mean(axis=0)))
     limit = math.degrees(math.asin(min(1.0, SPREAD * lmax / (2 * rmax)))) if rmax > 0 else 0.0
@@ -150,7 +150,7 @@ def join(runs, blocks):
                                  f"last ({rows[-1]['step']}): --join takes consecutive windows in order")
             rows += r
         steps, t = tilt_series(rows)
-        m = mean_shape(runs, rows)
+        m = mean_shape(runs, rows, t)
     except (OSError, ValueError, KeyError) as e:
         sys.exit(f"tilt_statistics: {e}")
     s = run_statistics(steps, t, min(blocks, len(t)))

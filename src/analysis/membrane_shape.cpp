@@ -230,23 +230,24 @@ constexpr double kDimple = 0.05, kDeepDimple = 0.5, kParachuteAspect = 0.6, kPro
 constexpr double kOffset = 0.15, kSpread = 0.15;
 constexpr int kSectors = 8;
 
-std::string classify_in_flow(const FlowShape& f, const MembraneShape& rest, double prolate_cos) {
+// `axisymmetric`: the symmetry the cell is judged to have (its own, or its run's mean shape's).
+std::string classify_in_flow(const FlowShape& f, bool axisymmetric, const MembraneShape& rest, double prolate_cos) {
   const AxialProfile& p = f.profile;
   const double l = p.length;
   // A cup deeper than half its length, measured along z for a cell axisymmetric about z and
   // along the cell's own symmetry axis otherwise; any cell the z line pierces 4 times.
   const AxialProfile& own = rest.profile;
-  const bool deep = f.axisymmetric ? std::max(p.dimple_front, f.ldmp_rim) >= kDeepDimple * l
-                                   : rest.max_crossings >= 4 && f.own_dimple_rim >= kDeepDimple * own.length;
+  const bool deep = axisymmetric ? std::max(p.dimple_front, f.ldmp_rim) >= kDeepDimple * l
+                                 : rest.max_crossings >= 4 && f.own_dimple_rim >= kDeepDimple * own.length;
   if (p.crossings.size() >= 4 || deep) return "stomatocyte";
-  if (f.axisymmetric && p.dimple_front < kDimple * l && f.ldmp_rim >= kDimple * l &&
+  if (axisymmetric && p.dimple_front < kDimple * l && f.ldmp_rim >= kDimple * l &&
       f.lmax >= kParachuteAspect * 2 * f.rmax)
     return "parachute";
   if (rest.long_axis_unique && prolate_cos >= std::cos(kProlateTilt * M_PI / 180) && p.dimple_front < kDimple * l &&
       f.ldmp_rim < kDimple * l)
     return "prolate";
   if (rest.shape_class == "discocyte") return "discocyte";
-  if (!f.axisymmetric) return "slipper";
+  if (!axisymmetric) return "slipper";
   return rest.shape_class;
 }
 
@@ -356,10 +357,8 @@ FlowShape flow_shape(const MembraneMesh& mesh, int membrane, const MembraneShape
     f.ldmp_rim = std::max(0.0, f.profile.z_min + f.profile.dimple_rear - rear_rim_mean(sec, cap.direction));
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(gyration_tensor(mesh, v0, v1, com));
   const double prolate_cos = std::fabs(eig.eigenvectors()(2, 2));
-  for (const bool axisymmetric : {true, false}) {
-    f.axisymmetric = axisymmetric;
-    (axisymmetric ? f.class_if_axisymmetric : f.class_if_uneven) = classify_in_flow(f, rest, prolate_cos);
-  }
+  f.class_if_axisymmetric = classify_in_flow(f, true, rest, prolate_cos);
+  f.class_if_uneven = classify_in_flow(f, false, rest, prolate_cos);
   f.axisymmetric = f.offset < kOffset * cap.radius && f.azimuthal_spread < kSpread;
   f.flow_class = f.axisymmetric ? f.class_if_axisymmetric : f.class_if_uneven;
   return f;
