@@ -30,7 +30,7 @@ MembraneModel rbc_model(const MembraneMesh& mesh) {
 const MembraneMesh& relaxed_discocyte() {
   static const MembraneMesh mesh = [] {
     MembraneMesh m = make_sphere_mesh(500, sphere_radius_for_triangle_area(500, 407.0 / 996));
-    deform_to_oblate(m, 0.7);
+    deform_to_spheroid(m, 0.7);
     const MembraneModel model = rbc_model(m);
     auto s = MembraneState<double>::from_mesh(m, {450.0});
     MembraneDynamics<double> dyn(model, s);

@@ -38,11 +38,38 @@ TEST(MembraneMesh, PaperVesicleScale) {
 TEST(MembraneMesh, OblateKeepsAreaAndFlattens) {
   MembraneMesh m = make_sphere_mesh(500, 5.7);
   const double a0 = mesh_area(m);
-  deform_to_oblate(m, 0.5);
+  deform_to_spheroid(m, 0.5);
   EXPECT_NEAR(mesh_area(m), a0, 1e-12 * a0);
   double zmax = 0, xmax = 0;
   for (const auto& p : m.x) { zmax = std::max(zmax, std::fabs(p[2])); xmax = std::max(xmax, std::fabs(p[0])); }
   EXPECT_NEAR(zmax / xmax, 0.5, 0.01);
+}
+
+// The prolate start of the fluid vesicle's metastable branch (membrane.initial_shape = "prolate"):
+// the equal-area map keeps the area and every bond inside the tether's hard limits
+// [l_min, l_max] = [0.67, 1.4] b of the relaxation, at the paper's N = 500 and at N = 2000, over
+// the allowed prolate_ratio range (1, 3].
+TEST(MembraneMesh, ProlateKeepsAreaAndBondsAndElongates) {
+  for (const int n : {500, 2000})
+    for (const double ratio : {2.0, 3.0}) {
+      const double s0 = 407.0 / (2 * n - 4), b = MembraneModel::bond_length_for_area(s0);
+      MembraneMesh m = make_sphere_mesh(n, sphere_radius_for_triangle_area(n, s0));
+      const double a0 = mesh_area(m);
+      deform_to_spheroid(m, ratio);
+      EXPECT_NEAR(mesh_area(m), a0, 1e-12 * a0);
+      double zmax = 0, xmax = 0, lo = 1e300, hi = 0;
+      for (const auto& p : m.x) { zmax = std::max(zmax, std::fabs(p[2])); xmax = std::max(xmax, std::hypot(p[0], p[1])); }
+      for (const auto& t : m.triangles)
+        for (int k = 0; k < 3; ++k) {
+          const auto &p = m.x[t[k]], &q = m.x[t[(k + 1) % 3]];
+          const double l = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+          lo = std::min(lo, l / b);
+          hi = std::max(hi, l / b);
+        }
+      EXPECT_NEAR(zmax / xmax, ratio, 0.02 * ratio) << n << " " << ratio;
+      EXPECT_GT(lo, 0.67) << n << " " << ratio;
+      EXPECT_LT(hi, 1.4) << n << " " << ratio;
+    }
 }
 
 TEST(MembraneMesh, RejectsOpenSurface) {

@@ -38,7 +38,7 @@ struct Vesicle {
   Vesicle() {
     const auto p = test::paper_sphere(500);
     mesh = p.mesh;
-    deform_to_oblate(mesh, 0.7);
+    deform_to_spheroid(mesh, 0.7);
     model = p.model;
     model.bond_length = mean_bond_length(mesh);
     model.volume_ramp_steps = 5000;

@@ -15,7 +15,7 @@ namespace {
 // An oblate (axis ratio 0.5) whose short axis is tilted by 0.7 rad about x and 0.3 about z.
 MembraneMesh tilted_oblate() {
   MembraneMesh m = make_sphere_mesh(200, 4.0);
-  deform_to_oblate(m, 0.5);
+  deform_to_spheroid(m, 0.5);
   for (auto& p : m.x) {
     const double y = std::cos(0.7) * p[1] - std::sin(0.7) * p[2], z = std::sin(0.7) * p[1] + std::cos(0.7) * p[2];
     const double x = std::cos(0.3) * p[0] - std::sin(0.3) * y, y2 = std::sin(0.3) * p[0] + std::cos(0.3) * y;

@@ -23,6 +23,7 @@ const std::vector<std::string> keys = {
     "solvent.density", "solvent.kT", "solvent.dt", "solvent.alpha", "solvent.thermostat", "solvent.gravity",
     "wall.type", "wall.radius", "wall.width", "wall.virtual_particles", "output.profile_bin", "membrane.model",
     "membrane.vertices", "membrane.area", "membrane.volume", "membrane.initial_shape", "membrane.oblate_ratio",
+    "membrane.prolate_ratio",
     "membrane.volume_ramp_steps", "membrane.kappa", "membrane.k_area", "membrane.k_volume", "membrane.k_el",
     "membrane.network_step", "membrane.k_tether", "membrane.l_min", "membrane.l_c1", "membrane.l_c0", "membrane.l_max",
     "membrane.kT", "membrane.mass", "membrane.friction", "membrane.dt", "membrane.substeps", "membrane.flip_every",

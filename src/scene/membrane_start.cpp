@@ -9,7 +9,8 @@ namespace mpcflow {
 MembraneMesh membrane_initial_mesh(const MembraneSection& m) {
   if (!m.initial_mesh.empty()) return read_membrane_vtp(m.initial_mesh);
   MembraneMesh mesh = make_sphere_mesh(m.vertices, sphere_radius_for_triangle_area(m.vertices, m.area / (2 * m.vertices - 4)));
-  if (m.initial_shape == "oblate") deform_to_oblate(mesh, m.oblate_ratio);
+  if (m.initial_shape == "oblate") deform_to_spheroid(mesh, m.oblate_ratio);
+  if (m.initial_shape == "prolate") deform_to_spheroid(mesh, m.prolate_ratio);
   return mesh;
 }
 

@@ -184,7 +184,7 @@ double mean_bond_length(const MembraneMesh& mesh) {
   return sum / double(count);
 }
 
-void deform_to_oblate(MembraneMesh& mesh, double axis_ratio) {
+void deform_to_spheroid(MembraneMesh& mesh, double axis_ratio) {
   // Equal-area map onto the spheroid (sin psi cos phi, sin psi sin phi, axis_ratio cos psi):
   // a vertex keeps its azimuth phi, and its parametric angle psi is where the spheroid's cap
   // area above it is the same fraction of the whole as the sphere's cap above the vertex,

@@ -22,9 +22,10 @@ MembraneMesh make_sphere_mesh(int n, double radius, int smoothing_iterations = 1
 // Radius of an n-vertex sphere mesh whose 2n - 4 triangles have mean area s0.
 double sphere_radius_for_triangle_area(int n, double s0);
 // Maps a sphere mesh centred at the origin onto the spheroid of axis ratio c/a = axis_ratio (< 1:
-// oblate) by an equal-area map (triangle areas stay as uniform as on the sphere, bonds within
-// 0.75..1.4 of the mean up to N = 3000 at ratios >= 0.5), scaled so the mesh area is unchanged.
-void deform_to_oblate(MembraneMesh& mesh, double axis_ratio);
+// oblate, > 1: prolate along z) by an equal-area map (triangle areas stay as uniform as on the
+// sphere, bonds within 0.75..1.4 of the mean up to N = 3000 at ratios >= 0.5), scaled so the mesh
+// area is unchanged.
+void deform_to_spheroid(MembraneMesh& mesh, double axis_ratio);
 // Appends a copy of `one` shifted by `shift` as a new membrane.
 void append_membrane(MembraneMesh& mesh, const MembraneMesh& one, std::array<double, 3> shift);
 // Throws std::runtime_error unless every edge lies in exactly two triangles with opposite
