@@ -8,6 +8,7 @@ error bars from summary.json, checked against the acceptance criteria.
   /usr/bin/python3 scripts/capillary_acceptance.py --estimate-only # measured steps/s, run times
   /usr/bin/python3 scripts/capillary_acceptance.py --only rbc218   # the one that fits a session
   /usr/bin/python3 scripts/capillary_acceptance.py --check-only    # the checks on finished runs
+  /usr/bin/python3 scripts/capillary_acceptance.py --with-prolate  # also the fluid vesicle's prolate branch
 
 Each run goes to OUT/NAME with checkpoints (run.checkpoint_every of its scene); rerunning the
 script continues an unfinished run (`mpcflow run --resume`) and skips a finished one, so Ctrl-C
@@ -35,14 +36,22 @@ import tilt_statistics  # scripts/tilt_statistics.py: the mean tilt vector's len
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# name, scene file, vm tau / Rcap (None: the file's), expected shape classes, optional
+# name, scene file, vm tau / Rcap (None: the file's), expected shape classes, optional (the
+# flag that adds it), start ("disc": the scene's relaxed discocyte; "prolate": the fluid vesicle's
+# metastable prolate, the spheroid of V* = 0.59 relaxed and placed along the axis)
 RUNS = [
-    ("fluid41", "fluid_vesicle_capillary.toml", None, {"discocyte"}, False),
-    ("fluid70", "fluid_vesicle_capillary.toml", 70.0, {"prolate"}, False),
-    ("rbc52", "rbc_capillary.toml", None, {"discocyte"}, False),
-    ("rbc80", "rbc_slipper.toml", None, None, True),  # the paper's slipper region: reported, not checked
-    ("rbc218", "rbc_parachute.toml", None, {"parachute"}, False),
+    ("fluid41", "fluid_vesicle_capillary.toml", None, {"discocyte"}, None, "disc"),
+    ("fluid70", "fluid_vesicle_capillary.toml", 70.0, {"prolate"}, None, "disc"),
+    ("rbc52", "rbc_capillary.toml", None, {"discocyte"}, None, "disc"),
+    ("rbc80", "rbc_slipper.toml", None, None, "with_slipper", "disc"),  # the paper's slipper region: reported, not checked
+    ("rbc218", "rbc_parachute.toml", None, {"parachute"}, None, "disc"),
+    # the paper's other branch: "the fluid vesicle can remain in a metastable prolate state below
+    # the transition velocity"; at 70 and above it is the stable shape, at 41 reported only
+    ("fluid41p", "fluid_vesicle_capillary.toml", None, None, "with_prolate", "prolate"),
+    ("fluid70p", "fluid_vesicle_capillary.toml", 70.0, {"prolate"}, "with_prolate", "prolate"),
 ]
+# the prolate start: its long axis (the placement's y) turned onto the capillary's axis
+PROLATE_START = ["membrane.initial_shape=\"prolate\"", "membrane.tilt=90"]
 # summary.json keys the checks read (written by mpcflow's capillary and membrane observables)
 CAPILLARY = ["vm", "vves", "vsol", "v0", "HT_over_HD", "dP_over_vm", "vm_tau_over_Rcap"]
 LEAKS = ["count", "bounces", "per_bounce", "per_particle_step"]
@@ -78,17 +87,20 @@ def flow_numbers(exe, path, sets):
 def plan(args):
     """The runs to do: name, scene path, --set overrides, total steps, relax steps, transit."""
     out = []
-    for name, scene_file, vm, classes, optional in RUNS:
+    for name, scene_file, vm, classes, optional, start in RUNS:
         if args.only and name not in args.only:
             continue
-        if optional and not args.with_slipper and not (args.only and name in args.only):
+        if optional and not getattr(args, optional) and not (args.only and name in args.only):
             continue
         path = os.path.join(ROOT, "configs", scene_file)
         sc = scene_of(scene_file)
         base = name  # the acceptance case; the run's name carries the tilt
-        if args.tilt:
-            name = f"{name}-tilt{args.tilt:g}"
-        sets = [f"run.name=\"{name}\"", f"membrane.tilt={args.tilt}"]
+        if start == "prolate":
+            sets = [f"run.name=\"{name}\""] + PROLATE_START
+        else:
+            if args.tilt:
+                name = f"{name}-tilt{args.tilt:g}"
+            sets = [f"run.name=\"{name}\"", f"membrane.tilt={args.tilt}"]
         if vm is not None:
             sets.append(f"solvent.vm_tau_over_rcap={vm}")
         transit, vmt, mach = flow_numbers(args.exe, path, sets)
@@ -101,7 +113,7 @@ def plan(args):
             sets += [f"run.warmup={warm}", f"run.steps={steps}"]
         out.append(dict(name=name, base=base, path=path, sets=sets, total=warm + steps, warmup=warm, steps=steps,
                         relax=sc["membrane"].get("relax_steps", 0), transit=transit, vmt=vmt, mach=mach,
-                        classes=classes, model=sc["membrane"]["model"], dir=os.path.join(args.out, name)))
+                        classes=classes, model=sc["membrane"]["model"], start=start, dir=os.path.join(args.out, name)))
     return out
 
 
@@ -322,12 +334,15 @@ def check(runs):
         crit(h[0] < 1, f"{n}: HT/HD = {fmt(h)} below 1 ({(1 - h[0]) / h[1] if h[1] > 0 else float('inf'):.1f} sigma)")
         crit(o["leak_per_bounce"] < LEAK_LIMIT, f"{n}: {o['leak_per_bounce']:.2g} leaks per bounce below {LEAK_LIMIT:g}"
              f" ({o['leak_count']:.0f} leaks)")
-    for model in ("fluid", "rbc"):
-        rs = sorted((r for r in runs if r["model"] == model and r["name"] in results), key=lambda r: r["vmt"])
+    # along each branch (a disc and a prolate at one flow are different bodies)
+    for model, start in (("fluid", "disc"), ("fluid", "prolate"), ("rbc", "disc")):
+        rs = sorted((r for r in runs if r["model"] == model and r["start"] == start and r["name"] in results),
+                    key=lambda r: r["vmt"])
+        label = model if start == "disc" else f"{model} from the prolate start"
         for a, b in zip(rs, rs[1:]):
             pa, pb = results[a["name"]]["dP_over_vm"], results[b["name"]]["dP_over_vm"]
             sig = (pa[0] - pb[0]) / math.hypot(pa[1], pb[1]) if pa[1] or pb[1] else float("inf")
-            crit(pb[0] < pa[0], f"{model}: dP/vm falls from {fmt(pa)} at {a['vmt']:g} to {fmt(pb)} at {b['vmt']:g} ({sig:.1f} sigma)")
+            crit(pb[0] < pa[0], f"{label}: dP/vm falls from {fmt(pa)} at {a['vmt']:g} to {fmt(pb)} at {b['vmt']:g} ({sig:.1f} sigma)")
     if missing:
         print("\ncannot check (the summary keys come from mpcflow's capillary and membrane observables):")
         for m in missing:
@@ -342,6 +357,9 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "acceptance"))
     ap.add_argument("--only", nargs="+", metavar="NAME", help="runs: " + ", ".join(r[0] for r in RUNS))
     ap.add_argument("--with-slipper", action="store_true", help="also rbc80 (the paper's slipper region, reported only)")
+    ap.add_argument("--with-prolate", action="store_true",
+                    help="also fluid41p and fluid70p: the fluid vesicle from the prolate start (the paper's metastable "
+                         "branch; 70p checked prolate, 41p reported)")
     ap.add_argument("--transits", nargs=2, type=float, metavar=("WARMUP", "SAMPLED"),
                     help="run lengths in transit times Rcap / vm for every run (default: the scene files', 3 and 6)")
     ap.add_argument("--threads", type=int, default=2)

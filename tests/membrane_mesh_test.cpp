@@ -51,7 +51,7 @@ TEST(MembraneMesh, OblateKeepsAreaAndFlattens) {
 // the allowed prolate_ratio range (1, 3].
 TEST(MembraneMesh, ProlateKeepsAreaAndBondsAndElongates) {
   for (const int n : {500, 2000})
-    for (const double ratio : {2.0, 3.0}) {
+    for (const double ratio : {2.0, 3.0, 4.5, 6.0}) {
       const double s0 = 407.0 / (2 * n - 4), b = MembraneModel::bond_length_for_area(s0);
       MembraneMesh m = make_sphere_mesh(n, sphere_radius_for_triangle_area(n, s0));
       const double a0 = mesh_area(m);

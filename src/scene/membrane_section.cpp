@@ -14,7 +14,7 @@ void parse_membrane_section(TomlReader& in, MembraneSection& m) {
   m.initial_mesh = in.text("membrane.initial_mesh", m.initial_mesh);
   m.count = int(in.integer("membrane.count", m.count, 1, 64));
   m.oblate_ratio = in.real("membrane.oblate_ratio", m.oblate_ratio, Range{0.3, 1.0, false, false});
-  m.prolate_ratio = in.real("membrane.prolate_ratio", m.prolate_ratio, Range{1.0, 3.0, false, false});
+  m.prolate_ratio = in.real("membrane.prolate_ratio", m.prolate_ratio, Range{1.0, 6.0, true, false});
   m.volume_ramp_steps = int(in.integer("membrane.volume_ramp_steps", m.volume_ramp_steps, 0, 1000000000));
   m.kappa = in.real("membrane.kappa", m.kappa, Range{0.0, 1000.0, false, false});
   m.k_area = in.real("membrane.k_area", m.k_area, Range{0.0, 1e6, false, false});

@@ -18,7 +18,7 @@ struct MembraneSection {
   std::string initial_mesh;                // a .vtp mesh instead (resolved path), e.g. a relaxed RBC
   int count = 1;                           // coupled scene: membranes spaced along the capillary
   double oblate_ratio = 0.7;               // z axis / equatorial axis of the initial ellipsoid
-  double prolate_ratio = 2.0;              // the same for initial_shape = "prolate"
+  double prolate_ratio = 5.7;              // the same for initial_shape = "prolate" (5.7: the spheroid of V* = 0.59)
   int volume_ramp_steps = 5000;
   double kappa = 20, k_area = 4000, k_volume = 1, k_el = 0;
   double k_tether = 80, l_min = 0.67, l_c1 = 0.85, l_c0 = 1.15, l_max = 1.4;  // in mean bonds
