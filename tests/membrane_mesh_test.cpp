@@ -48,7 +48,7 @@ TEST(MembraneMesh, OblateKeepsAreaAndFlattens) {
 // The prolate start of the fluid vesicle's metastable branch (membrane.initial_shape = "prolate"):
 // the equal-area map keeps the area and every bond inside the tether's hard limits
 // [l_min, l_max] = [0.67, 1.4] b of the relaxation, at the paper's N = 500 and at N = 2000, over
-// the allowed prolate_ratio range (1, 3].
+// the allowed prolate_ratio range (1, 6] (measured: 0.73-1.35 b).
 TEST(MembraneMesh, ProlateKeepsAreaAndBondsAndElongates) {
   for (const int n : {500, 2000})
     for (const double ratio : {2.0, 3.0, 4.5, 6.0}) {
@@ -62,7 +62,7 @@ TEST(MembraneMesh, ProlateKeepsAreaAndBondsAndElongates) {
       for (const auto& t : m.triangles)
         for (int k = 0; k < 3; ++k) {
           const auto &p = m.x[t[k]], &q = m.x[t[(k + 1) % 3]];
-          const double l = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+          const double l = std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
           lo = std::min(lo, l / b);
           hi = std::max(hi, l / b);
         }
