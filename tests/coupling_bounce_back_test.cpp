@@ -31,11 +31,21 @@ template <class Real> struct Outcome {
 enum class Form { segmented, fused, overlapped };
 const char* name(Form f) { return f == Form::segmented ? "segmented" : f == Form::fused ? "fused" : "overlapped"; }
 
-// The largest displacement of a vertex along any axis from x0 to x1: the reach's max_move.
-double max_move(const reference::SurfaceSpec& surf) {
-  double m = 0;
+// The largest displacement of a vertex along any axis from x0 to x1 in the working precision:
+// the reach's max_move.
+template <class Real> Real max_move(const reference::SurfaceSpec& surf) {
+  Real m = 0;
   for (size_t i = 0; i < surf.x0.size(); ++i)
-    for (int d = 0; d < 3; ++d) m = std::max(m, std::fabs(surf.x1[i][d] - surf.x0[i][d]));
+    for (int d = 0; d < 3; ++d) m = std::max(m, std::fabs(Real(surf.x1[i][d]) - Real(surf.x0[i][d])));
+  return m;
+}
+
+// The surface's triangles and vertex positions as Views (no bins).
+template <class Real, class Exec> coupling::MovingSurface<Real, Exec> surface_views(const reference::SurfaceSpec& surf) {
+  coupling::MovingSurface<Real, Exec> m;
+  m.tri = triangles_view<Exec>(surf.tri);
+  m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
+  m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
   return m;
 }
 
@@ -44,10 +54,7 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
                          const reference::SurfaceSpec& surf, const std::vector<std::array<double, 3>>& vertex_v,
                          Real h, Real g, Real vertex_mass, Form form, bool recoil = false) {
   const Grid<Real> grid = grid_of(box);
-  coupling::MovingSurface<Real, Exec> m;
-  m.tri = triangles_view<Exec>(surf.tri);
-  m.x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
-  m.x1 = to_view<Real, Exec>(as_real<Real>(surf.x1), "x1");
+  coupling::MovingSurface<Real, Exec> m = surface_views<Real, Exec>(surf);
   const Real push = coupling::BounceParams<Real>::defaults(Real(1)).push;
   const auto membrane = vertex_membranes<Exec>(surf);
   if (form != Form::overlapped) bin_surface(m.bins, m.tri, m.x0, m.x1, membrane, grid, push);
@@ -69,15 +76,15 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
   } else if constexpr (solvent::host_backend<Exec>::value) {
     coupling::MembraneReach<Real, Exec> reach;
     const auto offset = sphere_vertex_offsets<Exec>(surf);
-    coupling::build_reach(Exec(), reach, m.x0, offset, coupling::box_of(grid), Real(max_move(surf)), push,
-                          Real(0.5) * grid.a);
+    coupling::build_reach(Exec(), reach, m.x0, m.tri, membrane, offset, coupling::box_of(grid), max_move<Real>(surf),
+                          Real(2) * push, Real(0.25) * grid.a);
     coupling::stream_far_beside(Exec(), x, v, wall, sp, escaped, reach, shift, grid, cl, [&] {
       // on Serial, as the pipeline's side task: a launch on the team from inside it would nest
       coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane, 2, coupling::box_of(grid),
                               Real(0.5) * grid.a, push, false);
       mb.m.bins = m.bins;  // the bins' views, (re)allocated by the build
     });
-    EXPECT_EQ(coupling::reach_excess(Exec(), reach, m.x1, membrane), Real(0));
+    EXPECT_EQ(coupling::reach_excess(Exec(), reach, m.x0, m.x1), Real(0));
     Kokkos::parallel_reduce(
         Kokkos::RangePolicy<Exec>(0, int(in.r.size())), [&](const int i, int& k) { k += cl.cell(i) < 0; },
         out.marked);
@@ -335,10 +342,11 @@ namespace {
 // The reach of the two spheres (vertex halves) of `surf` at x0 in `box`.
 template <class Real, class Exec>
 coupling::MembraneReach<Real, Exec> reach_of(const reference::SurfaceSpec& surf, const reference::BoxSpec<Real>& box,
-                                             Real max_move, Real pad, Real bin) {
+                                             Real max_move, Real margin, Real cell) {
   coupling::MembraneReach<Real, Exec> reach;
-  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), sphere_vertex_offsets<Exec>(surf),
-                        coupling::box_of(grid_of(box)), max_move, pad, bin);
+  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), triangles_view<Exec>(surf.tri),
+                        vertex_membranes<Exec>(surf), sphere_vertex_offsets<Exec>(surf), coupling::box_of(grid_of(box)),
+                        max_move, margin, cell);
   return reach;
 }
 }  // namespace
@@ -368,17 +376,18 @@ TYPED_TEST(BounceBackOnHost, OverlappedEqualsFusedBitwise) {
   EXPECT_EQ(a.vertex_v, b.vertex_v);
 }
 
-// The particles phase 1 leaves to phase 2 are the twin's (reference::reach_reference): fast
+// The particles phase 1 leaves to phase 2 against the twin (reference::reach_reference): fast
 // particles (sigma 3, h = 0.1, so that many path boxes leave the wall) around two spheres near
-// the cylinder's wall. Ties within 1e-9 (double) or 1e-4 (float) of a reach face are excluded.
+// the cylinder's wall. Every particle whose path box meets a triangle's widened box is marked
+// (the premise of phase 1), none beyond the grid's dilated cells (its sharpness).
 TYPED_TEST(BounceBackOnHost, ReachMatchesTwin) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
   const auto box = cylinder_box<Real>();
   const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
   const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 9u, 3.0);
-  const Real h = Real(0.1), g = Real(0.3), max_move = Real(0.1), pad = Real(1e-3), bin = Real(0.5);
-  const auto reach = reach_of<Real, Exec>(surf, box, max_move, pad, bin);
+  const Real h = Real(0.1), g = Real(0.3), max_move = Real(0.1), margin = Real(1e-3), cell = Real(0.25);
+  const auto reach = reach_of<Real, Exec>(surf, box, max_move, margin, cell);
   const Grid<Real> grid = grid_of(box);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
@@ -387,19 +396,53 @@ TYPED_TEST(BounceBackOnHost, ReachMatchesTwin) {
   const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
   coupling::stream_far_beside(Exec(), x, v, cylinder_wall<Real>(), sp, escaped, reach, solvent::grid_shift<Real>(3u, 1u, box.a),
                               grid, cl, [] {});
-  const auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
-  const int half = int(surf.x0.size()) / 2;
-  const auto twin = reference::reach_reference(p, cylinder_spec<Real>(), box, surf, {0, half, 2 * half}, double(max_move),
-                                               double(pad), double(bin), double(h), double(g), sizeof(Real) == 4 ? 1e-4 : 1e-9);
-  int marked = 0, ties = 0;
+  const auto cell_of = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+  // the grid's cells of side C, dilated by r of them: none set beyond (r + 1) C of a triangle's box
+  const double widest = (reach.dilation + 1) * double(reach.cell);
+  const auto twin = reference::reach_reference(p, cylinder_spec<Real>(), box, surf, double(max_move + margin), widest,
+                                               double(h), double(g), sizeof(Real) == 4 ? 1e-4 : 1e-9);
+  int in = 0, loose = 0, marked = 0;
   for (size_t i = 0; i < p.r.size(); ++i) {
-    marked += twin.in_reach[i];
-    if (twin.ambiguous[i]) { ++ties; continue; }
-    ASSERT_EQ(cell(i) < 0, bool(twin.in_reach[i])) << "particle " << i;
+    const bool m = cell_of(i) < 0;
+    marked += m;
+    in += twin.in_reach[i];
+    loose += twin.loose[i];
+    ASSERT_TRUE(m || !twin.in_reach[i]) << "particle " << i << " meets a triangle's widened box but was streamed";
+    ASSERT_TRUE(!m || twin.loose[i]) << "particle " << i << " marked beyond the dilated cells";
   }
-  EXPECT_GT(marked, 1000);
-  EXPECT_LT(marked, int(p.r.size()) / 2);
-  EXPECT_LT(ties, int(p.r.size()) / 1000);
+  EXPECT_GT(in, 1000);  // 3144 here, marked 3628, loose 4023 of the 20,000
+  EXPECT_LT(marked, loose);
+}
+
+// The premise of phase 1: the segmented stream flies a particle that meets no triangle as the
+// plain stream does, bit for bit, wall reflections included (fast particles, sigma 3 at h = 0.1
+// in the cylinder; the spheres in the box's corners, beyond the wall).
+TYPED_TEST(BounceBackOnHost, SegmentedStreamWithoutHitIsThePlainStream) {
+  using Real = typename TypeParam::Real;
+  using Exec = typename TypeParam::Exec;
+  const auto box = cylinder_box<Real>();
+  const auto surf = moving_spheres(200, 0.5, {0.7, 11.3, 0.7, 0.3}, 0.02, {0.0, 0.0, 0.0}, 6u);
+  const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 4u, 3.0);
+  const auto wall = cylinder_wall<Real>();
+  const Grid<Real> grid = grid_of(box);
+  coupling::MovingSurface<Real, Exec> m = surface_views<Real, Exec>(surf);
+  const Real push = coupling::BounceParams<Real>::defaults(Real(1)).push;
+  bin_surface(m.bins, m.tri, m.x0, m.x1, vertex_membranes<Exec>(surf), grid, push);
+  const coupling::MembraneBounce<Real, Exec, walls::CylinderWall<Real>> mb{
+      m, coupling::BounceParams<Real>::defaults(Real(1)), coupling::HitBuffer<Real, Exec>(16)};
+  const Real h = Real(0.1), g = Real(0.3);
+  int reflected = 0;
+  for (size_t i = 0; i < p.r.size(); ++i) {
+    Vec3<Real> r{p.r[i][0], p.r[i][1], p.r[i][2]}, u{p.v[i][0], p.v[i][1], p.v[i][2]}, r1 = r, u1 = u;
+    mb.stream_near(int(i), r, u, wall, h, g);
+    solvent::stream_one(r1, u1, wall, h, g);
+    reflected += u1.x != Real(p.v[i][0]);
+    ASSERT_TRUE(r.x == r1.x && r.y == r1.y && r.z == r1.z && u.x == u1.x && u.y == u1.y && u.z == u1.z) << "particle " << i;
+  }
+  EXPECT_GT(reflected, 500);
+  int hits = 0;
+  Kokkos::deep_copy(hits, Kokkos::subview(mb.hits.stats, 0));
+  EXPECT_EQ(hits, 0);
 }
 
 // The side task's exception reaches the caller after the launch, with the far particles streamed.
@@ -412,7 +455,7 @@ TYPED_TEST(BounceBackOnHost, OverlappedRethrowsTheSideTasksError) {
   const Grid<Real> grid = grid_of(box);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
-  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.5));
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.25));
   Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
   solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
   const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
@@ -422,22 +465,21 @@ TYPED_TEST(BounceBackOnHost, OverlappedRethrowsTheSideTasksError) {
                std::runtime_error);
 }
 
-// The reach's premise check: with max_move 0.1, the vertex of largest y moved by 0.3 along y
-// lies 0.2 beyond box(x0) + max_move (any other vertex moved within it: 0).
+// The reach's premise check is per vertex: with max_move 0.1, a vertex moved by 0.3 along y is
+// 0.2 beyond it even where its end lies inside the membrane's box (a vertex moved 0.05: 0).
 TYPED_TEST(BounceBackOnHost, ReachExcessFindsTheVertexBeyond) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
   const auto box = slit_box<Real>();
   auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.0, 0.0, 0.0}, 5u);
-  const auto membrane = vertex_membranes<Exec>(surf);
-  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.5));
-  size_t top = 0;
-  for (size_t i = 0; i < surf.x0.size(); ++i)
-    if (surf.x0[i][1] > surf.x0[top][1]) top = i;
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.25));
+  size_t mid = 0;  // the vertex of the first sphere nearest its centre's y
+  for (size_t i = 0; i < surf.x0.size() / 2; ++i)
+    if (std::fabs(surf.x0[i][1] - 6.0) < std::fabs(surf.x0[mid][1] - 6.0)) mid = i;
+  const auto x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
   auto x1 = surf.x0;
-  x1[top ^ 1][0] += 0.05;  // a neighbour's move within max_move
-  EXPECT_EQ(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane), Real(0));
-  x1[top][1] += 0.3;
-  EXPECT_NEAR(double(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane)), 0.2,
-              1e-5);
+  x1[mid ^ 1][0] += 0.05;
+  EXPECT_EQ(coupling::reach_excess(Exec(), reach, x0, to_view<Real, Exec>(as_real<Real>(x1), "x1")), Real(0));
+  x1[mid][1] += 0.3;
+  EXPECT_NEAR(double(coupling::reach_excess(Exec(), reach, x0, to_view<Real, Exec>(as_real<Real>(x1), "x1"))), 0.2, 1e-5);
 }

@@ -129,20 +129,21 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
   }
   // The step in segments of a particle that may meet a triangle.
   KOKKOS_INLINE_FUNCTION void stream_near(const int i, Vec3<Real>& r, Vec3<Real>& u, const Wall& wall, Real h, Real g) const {
-    Real t0 = Real(0);
+    // `left` and the wall's tests as in solvent::stream_one, so that a particle that meets no
+    // triangle takes its path bit for bit (overlap_membrane.hpp relies on it)
+    Real left = h;
     int n_hit = 0, n_wall = 0;
     for (;;) {
-      const Real left = h - t0;
       if (!(left > Real(0))) return;
       const Vec3<Real> d{u.x * left, u.y * left, (u.z + Real(0.5) * g * left) * left};
       Real t_wall = left + Real(1);
-      if (walls::has_wall<Wall>::value && !wall.inside(r + d)) t_wall = wall.crossing_time(r, u, left);
+      if (walls::has_wall<Wall>::value && (n_wall > 0 || !wall.inside(r + d))) t_wall = wall.crossing_time(r, u, left);
       Real s_best = Real(2), w[3], f0 = Real(0);
       Vec3<Real> n{0, 0, 0};
       int t_best = -1;
       const Vec3<Real> half{Real(0.5) * math::fabs(d.x), Real(0.5) * math::fabs(d.y), Real(0.5) * math::fabs(d.z)};
       const Vec3<Real> mid = r + Real(0.5) * d;
-      const Real frac = t0 / h;
+      const Real frac = (h - left) / h;
       const Vec3<Real> margin = half + Vec3<Real>{p.push, p.push, p.push};  // round-off of the boxes
       for (int mem = 0; mem < m.bins.n_membranes; ++mem) {
         const Vec3<Real> q = m.bins.local(mem, mid);
@@ -183,7 +184,7 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
         }
         solvent::fly(r, u, t_wall, g);
         u = -u;
-        t0 += t_wall;
+        left -= t_wall;
         if (++n_wall == 64) return;  // as the plain stream: waits on the wall
         continue;
       }
@@ -198,12 +199,12 @@ template <class Real, class Space, class Wall> struct MembraneBounce {
       const Real side = f0 > Real(0) ? p.push : -p.push;
       r = r + s_best * d + (side / norm(n)) * n;
       u = un;
-      t0 += t_hit;
+      left -= t_hit;
       record(i, n_hit, t_best, w, p.mass * (uh - un));
       if (++n_hit == 2) Kokkos::atomic_increment(&hits.stats(1));
       if (n_hit == p.max_hits) {
         Kokkos::atomic_increment(&hits.stats(2));
-        r = r + (h - t0) * uw;
+        r = r + left * uw;
         return;
       }
     }
