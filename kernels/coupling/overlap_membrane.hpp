@@ -307,10 +307,13 @@ template <class Real, class Wall, class Exec> struct StreamMarkedAndBin {
     return c >= 0 ? c : stream_marked(i);
   }
   // Out of line: inlined, the bounce-back's registers crowded the loop over all particles, whose
-  // counter and view pointers were spilled and reloaded for every one (perf annotate).
+  // counter and view pointers were spilled and reloaded for every one (perf annotate). The
+  // segmented stream without near()'s look-up first: ~70% of the marked particles are near and
+  // would look up the same bins twice, and for one that meets no triangle it is the plain
+  // stream bit for bit (3-6% of phase 2, bench/RESULTS.md).
   KOKKOS_FUNCTION __attribute__((noinline)) int stream_marked(const int i) const {
     Vec3<Real> r = load3(move.x, i), u = load3(move.v, i);
-    bounce.stream(i, r, u, move.wall, move.p.h, move.p.g);
+    bounce.stream_near(i, r, u, move.wall, move.p.h, move.p.g);
     return solvent::cell_of(move.store(i, r, u), s, g);
   }
 };
