@@ -191,8 +191,8 @@ template <class Real> void BM_BounceBackBeside(benchmark::State& state) {
     coupling::MembraneReach<Real, Exec> reach;
     auto mb = c.mb;
     const auto far = [&](Vec3<Real> s) {
-      coupling::build_reach(Small(), reach, mb.m.x0, mb.m.tri, c.membrane_id, c.vertex_offset, coupling::box_of(c.grid),
-                            Real(real_run().p->max_move_per_step()), Real(2) * mb.p.push, Real(real_run().p->reach_cell()));
+      coupling::build_reach(Small(), reach, mb.m.x0, c.vertex_offset, coupling::box_of(c.grid),
+                            Real(real_run().p->max_move_per_step()), Real(2) * mb.p.push);
       coupling::stream_far_beside(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, reach, s, c.grid, c.s.cells, [&] {
         coupling::bin_triangles(Small(), mb.m.bins, mb.m.tri, mb.m.x0, mb.m.x1, c.membrane_id, 1,
                                 coupling::box_of(c.grid), Real(0.5), mb.p.push, false);
@@ -223,31 +223,6 @@ template <class Real> void BM_TriangleBins(benchmark::State& state) {
     coupling::bin_triangles(Small(), m.bins, m.tri, m.x0, m.x1, c.membrane_id, 1, coupling::box_of(c.grid), Real(0.5),
                             c.mb.p.push, false);
   });
-}
-
-// The overlapped stream's reach (overlap_membrane.hpp), built from the step's x0 as the pipeline
-// builds it (serial); counter: the particles of the state whose query box it marks.
-template <class Real> void BM_ReachGrid(benchmark::State& state) {
-  CellInCapillary<Real> c;
-  coupling::MembraneReach<Real, Exec> reach;
-  const auto build = [&] {
-    coupling::build_reach(Small(), reach, c.mb.m.x0, c.mb.m.tri, c.membrane_id, c.vertex_offset, coupling::box_of(c.grid),
-                          Real(real_run().p->max_move_per_step()), Real(2) * c.mb.p.push, Real(real_run().p->reach_cell()));
-  };
-  timed_loop(state, c.s.size(), build);
-  const auto x = c.s.x, v = c.s.v;
-  const auto wall = c.wall;
-  const Real h = c.sp.h, g = c.sp.g;
-  int marked = 0;
-  Kokkos::parallel_reduce(
-      "bench::reach_marked", Kokkos::RangePolicy<Exec>(0, c.s.size()),
-      KOKKOS_LAMBDA(const int i, int& n) {
-        Vec3<Real> q, half;
-        coupling::MembraneBounce<Real, Exec, walls::CylinderWall<Real>>::query_box(load3(x, i), load3(v, i), wall, h, g, q, half);
-        n += reach.meets(q, half);
-      },
-      marked);
-  state.counters["marked_fraction"] = double(marked) / double(c.s.size());
 }
 
 // The crossing test alone (moving_triangle.hpp), one earliest_crossing per item: the RBC's
@@ -362,8 +337,7 @@ template <class Real> void register_all(const char* precision) {
   const std::pair<const char*, void (*)(benchmark::State&)> kernels[] = {
       {"StreamCount", BM_StreamCount<Real>},   {"BounceBack", BM_BounceBack<Real>},
       {"BounceBackBeside", BM_BounceBackBeside<Real>},
-      {"TriangleBins", BM_TriangleBins<Real>}, {"ReachGrid", BM_ReachGrid<Real>},
-      {"MovingTriangle", BM_MovingTriangle<Real>},
+      {"TriangleBins", BM_TriangleBins<Real>}, {"MovingTriangle", BM_MovingTriangle<Real>},
       {"Collision", BM_Collision<Real>},
       {"VertexCollision", BM_VertexCollision<Real>}, {"LeakCheck", BM_LeakCheck<Real>},
       {"FlipVeto", BM_FlipVeto<Real>},         {"VertexWall", BM_VertexWall<Real>}};

@@ -76,15 +76,14 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
   } else if constexpr (solvent::host_backend<Exec>::value) {
     coupling::MembraneReach<Real, Exec> reach;
     const auto offset = sphere_vertex_offsets<Exec>(surf);
-    coupling::build_reach(Exec(), reach, m.x0, m.tri, membrane, offset, coupling::box_of(grid), max_move<Real>(surf),
-                          Real(2) * push, Real(0.25) * grid.a);
+    coupling::build_reach(Exec(), reach, m.x0, offset, coupling::box_of(grid), max_move<Real>(surf), Real(2) * push);
     coupling::stream_far_beside(Exec(), x, v, wall, sp, escaped, reach, shift, grid, cl, [&] {
       // on Serial, as the pipeline's side task: a launch on the team from inside it would nest
       coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane, 2, coupling::box_of(grid),
                               Real(0.5) * grid.a, push, false);
       mb.m.bins = m.bins;  // the bins' views, (re)allocated by the build
     });
-    EXPECT_EQ(coupling::reach_excess(Exec(), reach, m.x0, m.x1), Real(0));
+    EXPECT_EQ(coupling::reach_excess(Exec(), reach, m.x1, membrane), Real(0));
     Kokkos::parallel_reduce(
         Kokkos::RangePolicy<Exec>(0, int(in.r.size())), [&](const int i, int& k) { k += cl.cell(i) < 0; },
         out.marked);
@@ -342,11 +341,10 @@ namespace {
 // The reach of the two spheres (vertex halves) of `surf` at x0 in `box`.
 template <class Real, class Exec>
 coupling::MembraneReach<Real, Exec> reach_of(const reference::SurfaceSpec& surf, const reference::BoxSpec<Real>& box,
-                                             Real max_move, Real margin, Real cell) {
+                                             Real max_move, Real margin) {
   coupling::MembraneReach<Real, Exec> reach;
-  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), triangles_view<Exec>(surf.tri),
-                        vertex_membranes<Exec>(surf), sphere_vertex_offsets<Exec>(surf), coupling::box_of(grid_of(box)),
-                        max_move, margin, cell);
+  coupling::build_reach(Exec(), reach, to_view<Real, Exec>(as_real<Real>(surf.x0), "x0"), sphere_vertex_offsets<Exec>(surf),
+                        coupling::box_of(grid_of(box)), max_move, margin);
   return reach;
 }
 }  // namespace
@@ -376,18 +374,17 @@ TYPED_TEST(BounceBackOnHost, OverlappedEqualsFusedBitwise) {
   EXPECT_EQ(a.vertex_v, b.vertex_v);
 }
 
-// The particles phase 1 leaves to phase 2 against the twin (reference::reach_reference): fast
+// The particles phase 1 leaves to phase 2 are the twin's (reference::reach_reference): fast
 // particles (sigma 3, h = 0.1, so that many path boxes leave the wall) around two spheres near
-// the cylinder's wall. Every particle whose path box meets a triangle's widened box is marked
-// (the premise of phase 1), none beyond the grid's dilated cells (its sharpness).
+// the cylinder's wall. Ties within 1e-9 (double) or 1e-4 (float) of a reach face are excluded.
 TYPED_TEST(BounceBackOnHost, ReachMatchesTwin) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
   const auto box = cylinder_box<Real>();
   const auto surf = moving_spheres(200, 2.2, {3.7, 8.3, 6.0, 0.3}, 0.02, {0.0, 0.03, -0.04}, 6u);
   const auto p = random_particles<Real>(20000, box, cylinder_spec<Real>(), 9u, 3.0);
-  const Real h = Real(0.1), g = Real(0.3), max_move = Real(0.1), margin = Real(1e-3), cell = Real(0.25);
-  const auto reach = reach_of<Real, Exec>(surf, box, max_move, margin, cell);
+  const Real h = Real(0.1), g = Real(0.3), max_move = Real(0.1), margin = Real(1e-3);
+  const auto reach = reach_of<Real, Exec>(surf, box, max_move, margin);
   const Grid<Real> grid = grid_of(box);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
@@ -396,22 +393,19 @@ TYPED_TEST(BounceBackOnHost, ReachMatchesTwin) {
   const solvent::StreamParams<Real> sp{h, g, box.a * box.nx, box.a * box.ny, box.a * box.nz};
   coupling::stream_far_beside(Exec(), x, v, cylinder_wall<Real>(), sp, escaped, reach, solvent::grid_shift<Real>(3u, 1u, box.a),
                               grid, cl, [] {});
-  const auto cell_of = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
-  // the grid's cells of side C, dilated by r of them: none set beyond (r + 1) C of a triangle's box
-  const double widest = (reach.dilation + 1) * double(reach.cell);
-  const auto twin = reference::reach_reference(p, cylinder_spec<Real>(), box, surf, double(max_move + margin), widest,
-                                               double(h), double(g), sizeof(Real) == 4 ? 1e-4 : 1e-9);
-  int in = 0, loose = 0, marked = 0;
+  const auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cl.cell);
+  const int half = int(surf.x0.size()) / 2;
+  const auto twin = reference::reach_reference(p, cylinder_spec<Real>(), box, surf, {0, half, 2 * half}, double(max_move),
+                                               double(margin), double(h), double(g), sizeof(Real) == 4 ? 1e-4 : 1e-9);
+  int marked = 0, ties = 0;
   for (size_t i = 0; i < p.r.size(); ++i) {
-    const bool m = cell_of(i) < 0;
-    marked += m;
-    in += twin.in_reach[i];
-    loose += twin.loose[i];
-    ASSERT_TRUE(m || !twin.in_reach[i]) << "particle " << i << " meets a triangle's widened box but was streamed";
-    ASSERT_TRUE(!m || twin.loose[i]) << "particle " << i << " marked beyond the dilated cells";
+    marked += twin.in_reach[i];
+    if (twin.ambiguous[i]) { ++ties; continue; }
+    ASSERT_EQ(cell(i) < 0, bool(twin.in_reach[i])) << "particle " << i;
   }
-  EXPECT_GT(in, 1000);  // 3144 here, marked 3628, loose 4023 of the 20,000
-  EXPECT_LT(marked, loose);
+  EXPECT_GT(marked, 1000);
+  EXPECT_LT(marked, int(p.r.size()) / 2);
+  EXPECT_LT(ties, int(p.r.size()) / 1000);
 }
 
 // The premise of phase 1: the segmented stream flies a particle that meets no triangle as the
@@ -455,7 +449,7 @@ TYPED_TEST(BounceBackOnHost, OverlappedRethrowsTheSideTasksError) {
   const Grid<Real> grid = grid_of(box);
   auto x = to_view<Real, Exec>(p.r, "x");
   auto v = to_view<Real, Exec>(p.v, "v");
-  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.25));
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3));
   Kokkos::View<int, typename Exec::memory_space> escaped("escaped");
   solvent::CellList<Exec> cl(int(p.r.size()), grid.n_cells(), solvent::default_chunks<Exec>());
   const solvent::StreamParams<Real> sp{Real(0.1), Real(0), box.a * box.nx, box.a * box.ny, box.a * box.nz};
@@ -465,21 +459,22 @@ TYPED_TEST(BounceBackOnHost, OverlappedRethrowsTheSideTasksError) {
                std::runtime_error);
 }
 
-// The reach's premise check is per vertex: with max_move 0.1, a vertex moved by 0.3 along y is
-// 0.2 beyond it even where its end lies inside the membrane's box (a vertex moved 0.05: 0).
+// The reach's premise check: with max_move 0.1, the vertex of largest y moved by 0.3 along y
+// lies 0.2 beyond box(x0) + max_move (any other vertex moved within it: 0).
 TYPED_TEST(BounceBackOnHost, ReachExcessFindsTheVertexBeyond) {
   using Real = typename TypeParam::Real;
   using Exec = typename TypeParam::Exec;
   const auto box = slit_box<Real>();
   auto surf = moving_spheres(200, 2.4, {3.5, 8.4, 6.0, 0.3}, 0.02, {0.0, 0.0, 0.0}, 5u);
-  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3), Real(0.25));
-  size_t mid = 0;  // the vertex of the first sphere nearest its centre's y
-  for (size_t i = 0; i < surf.x0.size() / 2; ++i)
-    if (std::fabs(surf.x0[i][1] - 6.0) < std::fabs(surf.x0[mid][1] - 6.0)) mid = i;
-  const auto x0 = to_view<Real, Exec>(as_real<Real>(surf.x0), "x0");
+  const auto membrane = vertex_membranes<Exec>(surf);
+  const auto reach = reach_of<Real, Exec>(surf, box, Real(0.1), Real(1e-3));
+  size_t top = 0;
+  for (size_t i = 0; i < surf.x0.size(); ++i)
+    if (surf.x0[i][1] > surf.x0[top][1]) top = i;
   auto x1 = surf.x0;
-  x1[mid ^ 1][0] += 0.05;
-  EXPECT_EQ(coupling::reach_excess(Exec(), reach, x0, to_view<Real, Exec>(as_real<Real>(x1), "x1")), Real(0));
-  x1[mid][1] += 0.3;
-  EXPECT_NEAR(double(coupling::reach_excess(Exec(), reach, x0, to_view<Real, Exec>(as_real<Real>(x1), "x1"))), 0.2, 1e-5);
+  x1[top ^ 1][0] += 0.05;  // a neighbour's move within max_move
+  EXPECT_EQ(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane), Real(0));
+  x1[top][1] += 0.3;
+  EXPECT_NEAR(double(coupling::reach_excess(Exec(), reach, to_view<Real, Exec>(as_real<Real>(x1), "x1"), membrane)), 0.2,
+              1e-5);
 }

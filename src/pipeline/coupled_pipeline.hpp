@@ -329,10 +329,6 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   // The most a vertex may move in one collision step (n_sub x the substeps' step limit): what
   // the overlapped stream widens the membranes' reach by.
   double max_move_per_step() const { return model_.substeps * model_.max_step * model_.bond_length; }
-  // The overlapped stream's reach grid (overlap_membrane.hpp): cells of ~0.3 a, one cell of
-  // dilation at the default max_move of 0.3 a; finer cells mark few particles fewer (3.7% of the
-  // RBC scene's against 4.1%) at four times the build (bench/RESULTS.md).
-  double reach_cell() const { return 0.3 * double(grid_.a); }
 
   // Stage helpers; public because nvcc's extended (device) lambdas need a public enclosing function.
   void bin_triangles() {
@@ -351,8 +347,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         dyn_->begin_step(ms_);
         const Real max_move = Real(max_move_per_step());
         // margin: the pad of the triangles' boxes in the bins and that of the query box
-        coupling::build_reach(Small(), reach_, ms_.x0, ms_.topo.triangles, ms_.membrane_id, ms_.vertex_offset,
-                              coupling::box_of(grid_), max_move, Real(2) * bounce_.p.push, Real(reach_cell()));
+        coupling::build_reach(Small(), reach_, ms_.x0, ms_.vertex_offset, coupling::box_of(grid_), max_move,
+                              Real(2) * bounce_.p.push);
         coupling::stream_far_beside(exec, state_.x, state_.v, wall_, stream_, escaped_, reach_, shift_, grid_, state_.cells,
                                     [&] {
                                       Kokkos::Timer t;
@@ -362,10 +358,11 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                       n_occupied_ = coupling::occupied_cells<Small, Exec>(vertex_cells_, occupied_);
                                       md_seconds = t.seconds();
                                     });
-        const Real out = coupling::reach_excess(Small(), reach_, ms_.x0, ms_.x);
+        const Real out = coupling::reach_excess(Small(), reach_, ms_.x, ms_.membrane_id);
         if (out > Real(0))
           throw InstabilityError("step " + std::to_string(step) + ": a membrane vertex moved " +
-                                 std::to_string(double(out + max_move)) + " a along an axis in one collision step, more than the " + std::to_string(double(max_move)) +
+                                 std::to_string(double(out + max_move)) + " a beyond its start-of-step box in one " +
+                                 "collision step, more than the " + std::to_string(double(max_move)) +
                                  " a (substeps x membrane step limit) the solvent's stream assumed: the membrane is unstable");
         coupling::stream_marked_and_count(exec, state_.x, state_.v, wall_, stream_, escaped_, bounce_, shift_, grid_,
                                           state_.cells);

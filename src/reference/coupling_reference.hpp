@@ -70,14 +70,14 @@ std::vector<std::array<double, 3>> vertex_wall_reference(const std::vector<std::
                                                          const WallSpec<double>& wall, double range, double strength,
                                                          int& outside);
 // Which particles the overlapped stream leaves to its second phase (overlap_membrane.hpp): those
-// whose path box (the box the bounce-back's near test looks up) meets some triangle's box at x0
-// widened by `widen` (max_move + margin), in any periodic image (in_reach), and the same widened
-// by `loose` instead (the kernel's grid marks all of the first and none beyond the second). In
-// double; `tie` (the kernel's round-off) narrows the first and widens the second.
+// whose path box (the box the bounce-back's near test looks up) meets some membrane's reach, the
+// box of its vertices at x0 (vertex ranges vertex_offset) widened by max_move + margin, in
+// any periodic image. In double; a particle within `tie` of a reach face is flagged ambiguous.
 struct ReachClass {
-  std::vector<char> in_reach, loose;
+  std::vector<char> in_reach, ambiguous;
 };
 template <class Real>
 ReachClass reach_reference(const Particles<Real>& p, const WallSpec<Real>& wall, const BoxSpec<Real>& box,
-                           const SurfaceSpec& surface, double widen, double loose, double h, double g, double tie);
+                           const SurfaceSpec& surface, const std::vector<int>& vertex_offset, double max_move,
+                           double margin, double h, double g, double tie);
 }  // namespace mpcflow::reference

@@ -1,6 +1,5 @@
 // Serial twin of the overlapped stream's reach classification (kernels/coupling/overlap_membrane.hpp):
-// plain loops in double over every particle and triangle, the path box written out as in
-// MembraneBounce::query_box.
+// plain loops in double, the path box written out as in MembraneBounce::query_box.
 #include <algorithm>
 #include <cmath>
 #include "src/reference/coupling_reference.hpp"
@@ -8,26 +7,24 @@
 namespace mpcflow::reference {
 template <class Real>
 ReachClass reach_reference(const Particles<Real>& p, const WallSpec<Real>& wall, const BoxSpec<Real>& box,
-                           const SurfaceSpec& surface, double widen, double loose, double h, double g, double tie) {
+                           const SurfaceSpec& surface, const std::vector<int>& vertex_offset, double max_move,
+                           double margin, double h, double g, double tie) {
   const double L[3] = {double(box.a) * box.nx, double(box.a) * box.ny, double(box.a) * box.nz};
-  const size_t nt = surface.tri.size();
-  // each triangle's box at x0 (its vertices in the image of its first)
-  std::vector<std::array<double, 3>> centre(nt), half(nt);
-  for (size_t t = 0; t < nt; ++t)
+  const int nm = int(vertex_offset.size()) - 1;
+  std::vector<std::array<double, 3>> centre(nm), half(nm);
+  for (int m = 0; m < nm; ++m)
     for (int d = 0; d < 3; ++d) {
-      const double o = surface.x0[surface.tri[t][0]][d];
-      double lo = 0, hi = 0;
-      for (int k = 1; k < 3; ++k) {
-        const double x = std::remainder(surface.x0[surface.tri[t][k]][d] - o, L[d]);
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
+      double lo = surface.x0[vertex_offset[m]][d], hi = lo;
+      for (int i = vertex_offset[m]; i < vertex_offset[m + 1]; ++i) {
+        lo = std::min(lo, surface.x0[i][d]);
+        hi = std::max(hi, surface.x0[i][d]);
       }
-      centre[t][d] = o + 0.5 * (lo + hi);
-      half[t][d] = 0.5 * (hi - lo);
+      centre[m][d] = 0.5 * (lo + hi);
+      half[m][d] = 0.5 * (hi - lo) + max_move + margin;
     }
   ReachClass out;
   out.in_reach.assign(p.r.size(), 0);
-  out.loose.assign(p.r.size(), 0);
+  out.ambiguous.assign(p.r.size(), 0);
   for (size_t i = 0; i < p.r.size(); ++i) {
     double r[3], u[3], dr[3];
     for (int d = 0; d < 3; ++d) {
@@ -47,22 +44,24 @@ ReachClass reach_reference(const Particles<Real>& p, const WallSpec<Real>& wall,
       c[d] = leaves ? r[d] : r[d] + 0.5 * dr[d];
       q[d] = leaves ? reach : 0.5 * std::fabs(dr[d]);
     }
-    for (size_t t = 0; t < nt; ++t) {
-      bool in = true, in_loose = true;
+    for (int m = 0; m < nm; ++m) {
+      bool in = true, near_face = false;
       for (int d = 0; d < 3; ++d) {
-        const double gap = std::fabs(std::remainder(c[d] - centre[t][d], L[d])) - (half[t][d] + q[d]);
-        in = in && gap <= widen - tie;
-        in_loose = in_loose && gap <= loose + tie;
+        const double gap = std::fabs(std::remainder(c[d] - centre[m][d], L[d])) - (half[m][d] + q[d]);
+        in = in && gap <= 0;
+        near_face = near_face || std::fabs(gap) < tie;
       }
       out.in_reach[i] |= in;
-      out.loose[i] |= in_loose;
+      out.ambiguous[i] |= near_face;
     }
   }
   return out;
 }
 
 template ReachClass reach_reference<float>(const Particles<float>&, const WallSpec<float>&, const BoxSpec<float>&,
-                                           const SurfaceSpec&, double, double, double, double, double);
+                                           const SurfaceSpec&, const std::vector<int>&, double, double, double, double,
+                                           double);
 template ReachClass reach_reference<double>(const Particles<double>&, const WallSpec<double>&, const BoxSpec<double>&,
-                                            const SurfaceSpec&, double, double, double, double, double);
+                                            const SurfaceSpec&, const std::vector<int>&, double, double, double, double,
+                                            double);
 }  // namespace mpcflow::reference
