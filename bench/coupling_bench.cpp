@@ -192,7 +192,7 @@ template <class Real> void BM_BounceBackBeside(benchmark::State& state) {
     auto mb = c.mb;
     const auto far = [&](Vec3<Real> s) {
       coupling::build_reach(Small(), reach, mb.m.x0, c.vertex_offset, coupling::box_of(c.grid),
-                            Real(real_run().p->max_move_per_step()), Real(2) * mb.p.push);
+                            Real(real_run().p->max_move_per_step()), mb.p.reach_margin());
       coupling::stream_far_beside(Exec(), c.s.x, c.s.v, c.wall, c.sp, c.escaped, reach, s, c.grid, c.s.cells, [&] {
         coupling::bin_triangles(Small(), mb.m.bins, mb.m.tri, mb.m.x0, mb.m.x1, c.membrane_id, 1,
                                 coupling::box_of(c.grid), Real(0.5), mb.p.push, false);

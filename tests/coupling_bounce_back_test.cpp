@@ -76,7 +76,8 @@ Outcome<Real> run_kernel(const reference::Particles<Real>& in, const Wall& wall,
   } else if constexpr (solvent::host_backend<Exec>::value) {
     coupling::MembraneReach<Real, Exec> reach;
     const auto offset = sphere_vertex_offsets<Exec>(surf);
-    coupling::build_reach(Exec(), reach, m.x0, offset, coupling::box_of(grid), max_move<Real>(surf), Real(2) * push);
+    coupling::build_reach(Exec(), reach, m.x0, offset, coupling::box_of(grid), max_move<Real>(surf),
+                          mb.p.reach_margin());
     coupling::stream_far_beside(Exec(), x, v, wall, sp, escaped, reach, shift, grid, cl, [&] {
       // on Serial, as the pipeline's side task: a launch on the team from inside it would nest
       coupling::bin_triangles(Kokkos::Serial(), m.bins, m.tri, m.x0, m.x1, membrane, 2, coupling::box_of(grid),

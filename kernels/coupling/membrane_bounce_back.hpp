@@ -57,6 +57,10 @@ template <class Real> struct BounceParams {
     return {m, sizeof(Real) == 4 ? Real(1e-4) : Real(1e-9), sizeof(Real) == 4 ? Real(1e-5) : Real(1e-10), 16,
             inv_vertex_mass};
   }
+  // How far beyond a triangle's swept box a path that meets it may reach in the box tests: the
+  // pad of the triangles' bounds in the bins and that of the segment's box (overlap_membrane.hpp's
+  // reach is widened by it).
+  KOKKOS_INLINE_FUNCTION Real reach_margin() const { return Real(2) * push; }
   // c in u' = u + c (u_w - u). The impulse J = -m c (u_w - u) on the triangle goes to vertex k as
   // w_k J / M_v, so the hit point's velocity changes by -sum w_k^2 J / M_v: a point of mass
   // M_eff = M_v / sum w_k^2. The pair rule reverses the relative velocity of particle and point

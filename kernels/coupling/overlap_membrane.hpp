@@ -10,7 +10,7 @@
 // from the start-of-step positions x0:
 //  reach    per membrane the box of its vertices at x0 widened by `max_move`, the most a vertex
 //           may move in one collision step (checked after the substeps, reach_excess: a larger
-//           move stops the run), and by `margin`, the pads of the bounce-back's box tests: every
+//           move stops the run), and by `margin` (BounceParams::reach_margin): every
 //           triangle's padded swept box lies inside it;
 //  phase 1  work items handed out dynamically: item 0 is the side task (the substeps, the bins,
 //           the vertices' cells), the others blocks of particles. A particle whose query box
@@ -47,7 +47,7 @@ template <class Real> struct ReachBox {
 template <class Real, class Space> struct MembraneReach {
   Kokkos::View<ReachBox<Real>*, typename Space::memory_space> box;
   Vec3<Real> L{0, 0, 0}, inv_L{0, 0, 0};
-  Real margin = 0;  // the pads of the bounce-back's box tests, beyond inner
+  Real margin = 0;  // BounceParams::reach_margin(), beyond inner
   int n = 0;
   // Whether the box of centre p, half extent h (any image) meets some membrane's reach.
   KOKKOS_FORCEINLINE_FUNCTION bool meets(Vec3<Real> p, Vec3<Real> h) const {

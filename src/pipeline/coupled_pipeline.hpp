@@ -346,9 +346,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       stage_(1, [&] {
         dyn_->begin_step(ms_);
         const Real max_move = Real(max_move_per_step());
-        // margin: the pad of the triangles' boxes in the bins and that of the query box
         coupling::build_reach(Small(), reach_, ms_.x0, ms_.vertex_offset, coupling::box_of(grid_), max_move,
-                              Real(2) * bounce_.p.push);
+                              bounce_.p.reach_margin());
         coupling::stream_far_beside(exec, state_.x, state_.v, wall_, stream_, escaped_, reach_, shift_, grid_, state_.cells,
                                     [&] {
                                       Kokkos::Timer t;
