@@ -203,3 +203,58 @@ TEST(MembraneDynamics, FlipSweepsAreConsecutiveSweeps) {
   // three sweeps propose about three times as many flips as one (each sweep a conflict-free set)
   EXPECT_NEAR(double(std::get<2>(model)) / std::get<2>(one), 3.0, 0.3);
 }
+
+// flip_and_finish_step runs the flip sweeps and the closing force pass in one launch
+// (flip_sweeps_and_close): the same trajectory, topology and flip totals bit for bit as
+// flip_sweep then finish_step, with and without the Langevin thermostat, with a veto, on two
+// distorted cells with different sizes (a league of two teams, the cross-membrane repulsion on),
+// and on Serial and the default space.
+namespace {
+struct VetoEven {  // rejects the flips of even-numbered bonds: the veto reaches the fused launch
+  KOKKOS_INLINE_FUNCTION bool operator()(int e, int, int, int, int) const { return e % 2 == 0; }
+};
+}  // namespace
+TEST(MembraneDynamics, FlipAndFinishStepIsSweepsThenFinish) {
+  MembraneMesh mesh;  // the soft model of membrane_engine_test: a good fraction of flips accepted
+  append_membrane(mesh, test::distorted_sphere(162, 1.0, 0.08, 7), {0.0, 0.0, 0.0});
+  append_membrane(mesh, test::distorted_sphere(92, 1.0, 0.08, 8), {7.0, 0.0, 0.0});
+  const auto volumes = reference::membrane_volume_reference(test::to_ref(mesh));
+  for (double gamma : {0.0, 1.0}) {
+    MembraneModel m = test::soft_model(1.5, 1.55, 5);
+    m.gamma = gamma;
+    m.dt = 0.01;
+    m.substeps = 2;
+    m.flip_every = 2;
+    m.flip_sweeps = 3;
+    m.cross_repulsion = true;
+    auto run = [&](auto space, bool fused) {
+      using Space = decltype(space);
+      auto s = MembraneState<double, Space>::from_mesh(mesh, {0.95 * volumes[0], 0.95 * volumes[1]});
+      thermal_velocities(s, 1.0, m.mass, 11);
+      MembraneDynamics<double, Space> dyn(m, s);
+      dyn.compute_forces(s);
+      for (int k = 0; k < 60; ++k) {
+        dyn.begin_step(s);
+        dyn.run_substeps(s);
+        if (fused) {
+          dyn.flip_and_finish_step(s, VetoEven{});
+          continue;
+        }
+        if (dyn.flip_due()) dyn.flip_sweep(s, VetoEven{});
+        dyn.finish_step(s);
+      }
+      const auto f = dyn.flips();
+      return std::make_tuple(test::to_host(s.x), test::to_host(s.v), test::to_host(s.f), s.to_mesh().triangles,
+                             std::vector<int64_t>{f.proposed, f.accepted, f.rejected_sigma, f.rejected_nonfinite});
+    };
+    const auto seq = run(Kokkos::Serial(), false);
+    EXPECT_GT(std::get<4>(seq)[1], 0) << "gamma " << gamma << ": no flip accepted, nothing compared";
+    for (const auto& got : {run(Kokkos::Serial(), true), run(Kokkos::DefaultExecutionSpace(), true)}) {
+      EXPECT_EQ(std::get<0>(got), std::get<0>(seq)) << "gamma " << gamma;
+      EXPECT_EQ(std::get<1>(got), std::get<1>(seq)) << "gamma " << gamma;
+      EXPECT_EQ(std::get<2>(got), std::get<2>(seq)) << "gamma " << gamma;
+      EXPECT_EQ(std::get<3>(got), std::get<3>(seq)) << "gamma " << gamma;
+      EXPECT_EQ(std::get<4>(got), std::get<4>(seq)) << "gamma " << gamma;
+    }
+  }
+}

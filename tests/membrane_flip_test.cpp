@@ -99,7 +99,7 @@ TEST(PhysicsMembraneFlip, ManyAttemptsKeepTopologyAndTargets) {
   const auto rv = reference::membrane_volume_reference(test::to_ref(m));
   EXPECT_NEAR(mesh_area(m), 996 * 0.41, 0.01 * 996 * 0.41);
   EXPECT_NEAR(rv[0], v0, 0.01 * v0);
-  std::printf("[flips] %d of %d proposals accepted\n", dyn.flips().accepted, dyn.flips().proposed);
+  std::printf("[flips] %lld of %lld proposals accepted\n", (long long)dyn.flips().accepted, (long long)dyn.flips().proposed);
   EXPECT_GT(dyn.flips().accepted, 100);
 }
 

@@ -75,9 +75,9 @@ TEST(PhysicsMembraneRelax, VesicleReachesDiscocyte) {
     ++samples;
   }
   area /= samples; volume /= samples; ratio /= samples; eb /= samples;
-  std::printf("[relax] A = %.1f  V = %.1f  V* = %.3f  centre/extent = %.3f  E_b / 8 pi kappa = %.2f  flips %d/%d\n", area,
+  std::printf("[relax] A = %.1f  V = %.1f  V* = %.3f  centre/extent = %.3f  E_b / 8 pi kappa = %.2f  flips %lld/%lld\n", area,
               volume, volume / (4 * M_PI / 3 * std::pow(area / (4 * M_PI), 1.5)), ratio, eb / (8 * M_PI * 20),
-              dyn.flips().accepted, dyn.flips().proposed);
+              (long long)dyn.flips().accepted, (long long)dyn.flips().proposed);
   EXPECT_NEAR(area, 407.0, 0.01 * 407.0);
   EXPECT_NEAR(volume, 450.0, 0.01 * 450.0);
   EXPECT_LT(ratio, 0.5);

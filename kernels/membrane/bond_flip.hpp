@@ -253,58 +253,80 @@ KOKKOS_INLINE_FUNCTION FlipOutcome flip_attempt(const MeshTopology<Space>& t, co
   return FlipOutcome::accepted;
 }
 
+// One sweep of membrane m by `team`: the three passes and their two team barriers (above);
+// adds its counts to count(m, 0..3) and leaves V in volume(m). The body of bond_flip_sweep's
+// launch, and of flip_sweeps_and_close's (membrane_substeps.hpp), which runs it before the
+// step's closing force pass in the same launch.
+template <class Real, class Space, class Veto> struct FlipSweepTeam {
+  MeshTopology<Space> t;
+  Vec3View<Real, Space> x;
+  View1<int, Space> vertex_offset, triangle_offset;
+  View1<Real, Space> volume, volume0;
+  View1<int, Space> stale;
+  FlipScratch<Real, Space> fs;
+  Veto veto;
+
+  int n_membranes() const { return int(volume.extent(0)); }
+  template <class Member> KOKKOS_INLINE_FUNCTION void zero_counts(const Member& team, int m) const {
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      for (int k = 0; k < 4; ++k) fs.count(m, k) = 0;
+    });
+  }
+  template <class Member> KOKKOS_INLINE_FUNCTION void operator()(const Member& team, int m, const FlipParams<Real>& p) const {
+    const int n = int(x.extent(0)), t0 = triangle_offset(m), t1 = triangle_offset(m + 1);
+    const auto& prio = fs.priority;
+    const auto& winner = fs.winner;
+    const auto& count = fs.count;
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
+      prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0];
+    });
+    const Vec3<Real> o = load3(x, t.triangles(t0, 0));
+    triangle_blocks(team, m, t0, t1, fs.volume_block, [&](int tr) {
+      return dot(load3(x, t.triangles(tr, 0)) - o, cross(load3(x, t.triangles(tr, 1)) - o, load3(x, t.triangles(tr, 2)) - o));
+    });
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)),
+                         [&](int v) { winner(v) = flip_winner(t, prio, v, n); });
+    // every thread sums the blocks' partials in order: V does not depend on the team
+    const Real V = block_total(fs.volume_block, m, t0, t1) / Real(6);
+    const Real V0 = volume0(m);
+    team.team_barrier();
+    Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
+      const FlipOutcome r = flip_attempt(t, x, winner, e, n, V, V0, p, veto);
+      if (r != FlipOutcome::not_proposed) Kokkos::atomic_add(&count(m, 0), 1);
+      if (r == FlipOutcome::accepted) Kokkos::atomic_add(&count(m, 1), 1);
+      if (r == FlipOutcome::rejected_sigma) Kokkos::atomic_add(&count(m, 2), 1);
+      if (r == FlipOutcome::rejected_nonfinite) Kokkos::atomic_add(&count(m, 3), 1);
+    });
+    team.team_barrier();
+    Kokkos::single(Kokkos::PerTeam(team), [&]() {
+      volume(m) = V;
+      if (count(m, 1) > 0) stale(m) = 1;
+    });
+  }
+  // The counts of all membranes summed (host; a fence on a device).
+  FlipCount counts() const {
+    auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), fs.count);
+    FlipCount out;
+    for (int m = 0; m < n_membranes(); ++m) {
+      out.proposed += h(m, 0); out.accepted += h(m, 1); out.rejected_sigma += h(m, 2); out.rejected_nonfinite += h(m, 3);
+    }
+    return out;
+  }
+};
+
 // One sweep over all membranes; volume(m) receives each membrane's V at x.
 template <class Real, class Space, class Veto = NoFlipVeto>
-FlipCount bond_flip_sweep(const Space& space, const MeshTopology<Space>& t, const Vec3View<Real, Space>& x,
-                          const View1<int, Space>& vertex_offset, const View1<int, Space>& triangle_offset,
-                          const View1<Real, Space>& volume, const View1<Real, Space>& volume0,
-                          const View1<int, Space>& stale, const FlipScratch<Real, Space>& fs, FlipParams<Real> p,
-                          Veto veto = Veto()) {
-  const int n = int(x.extent(0)), nm = int(volume.extent(0));
-  const auto prio = fs.priority;
-  const auto winner = fs.winner;
-  const auto vb = fs.volume_block;
-  const auto count = fs.count;
+FlipCount bond_flip_sweep(const Space& space, const FlipSweepTeam<Real, Space, Veto>& sweep, FlipParams<Real> p) {
   using Member = typename Kokkos::TeamPolicy<Space>::member_type;
+  const int nm = sweep.n_membranes();
   Kokkos::parallel_for(
       MPCFLOW_LABEL("membrane::flip_sweep"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
       KOKKOS_LAMBDA(const Member& team) {
-        const int m = team.league_rank(), t0 = triangle_offset(m), t1 = triangle_offset(m + 1);
-        Kokkos::single(Kokkos::PerTeam(team), [&]() {
-          for (int k = 0; k < 4; ++k) count(m, k) = 0;
-        });
-        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
-          prio(e) = flip_draw(p.seed, p.sweep, t.edges(e, 0), t.edges(e, 1)).v[0];
-        });
-        const Vec3<Real> o = load3(x, t.triangles(t0, 0));
-        triangle_blocks(team, m, t0, t1, vb, [&](int tr) {
-          return dot(load3(x, t.triangles(tr, 0)) - o, cross(load3(x, t.triangles(tr, 1)) - o, load3(x, t.triangles(tr, 2)) - o));
-        });
-        team.team_barrier();
-        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, vertex_offset(m), vertex_offset(m + 1)),
-                             [&](int v) { winner(v) = flip_winner(t, prio, v, n); });
-        // every thread sums the blocks' partials in order: V does not depend on the team
-        const Real V = block_total(vb, m, t0, t1) / Real(6);
-        const Real V0 = volume0(m);
-        team.team_barrier();
-        Kokkos::parallel_for(Kokkos::TeamThreadRange(team, 3 * t0 / 2, 3 * t1 / 2), [&](int e) {
-          const FlipOutcome r = flip_attempt(t, x, winner, e, n, V, V0, p, veto);
-          if (r != FlipOutcome::not_proposed) Kokkos::atomic_add(&count(m, 0), 1);
-          if (r == FlipOutcome::accepted) Kokkos::atomic_add(&count(m, 1), 1);
-          if (r == FlipOutcome::rejected_sigma) Kokkos::atomic_add(&count(m, 2), 1);
-          if (r == FlipOutcome::rejected_nonfinite) Kokkos::atomic_add(&count(m, 3), 1);
-        });
-        team.team_barrier();
-        Kokkos::single(Kokkos::PerTeam(team), [&]() {
-          volume(m) = V;
-          if (count(m, 1) > 0) stale(m) = 1;
-        });
+        const int m = team.league_rank();
+        sweep.zero_counts(team, m);
+        sweep(team, m, p);
       });
-  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), count);
-  FlipCount out;
-  for (int m = 0; m < nm; ++m) {
-    out.proposed += h(m, 0); out.accepted += h(m, 1); out.rejected_sigma += h(m, 2); out.rejected_nonfinite += h(m, 3);
-  }
-  return out;
+  return sweep.counts();
 }
 }  // namespace mpcflow::membrane

@@ -23,6 +23,7 @@
 // stay bounded, so float keeps its precision however far a cell drifts, while a membrane is
 // never cut (its coordinates are continuous across the boundary, forces need no minimum
 // image); then x0 = x for the moving-triangle bounce-back.
+#include "kernels/membrane/bond_flip.hpp"
 #include "kernels/membrane/cell_forces.hpp"
 #include "kernels/membrane/langevin_verlet.hpp"
 
@@ -57,6 +58,38 @@ void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>&
           if (c.s.unstable(m) != kStable) return;
         }
       });
+}
+
+// The step's flip sweeps (sweeps n_sweeps, numbered from p.sweep) and its closing force pass and
+// half kick, run(0, true), in one launch: bit for bit bond_flip_sweep n_sweeps times and then
+// velocity_verlet_substeps(0, true), but each cell's state is brought into the cache once for
+// both instead of once per launch (the closing pass of a launch of its own started cold: ~50 us
+// of a 500-vertex cell's ~150, more for many cells; bench/RESULTS.md). Returns the summed counts.
+template <bool kThermostat, class Real, class Space, class Veto>
+FlipCount flip_sweeps_and_close(const Space& space, const CellForces<Real, Space>& c, const FlipSweepTeam<Real, Space, Veto>& sweep,
+                                FlipParams<Real> p, int n_sweeps, LangevinParams<Real> lp, Real max_step) {
+  const int nm = int(c.volume.extent(0));
+  using Member = typename Kokkos::TeamPolicy<Space>::member_type;
+  const Real kick = Real(0.5) * lp.dt / lp.mass;
+  const OuCoefficients<Real> ou(lp);
+  const auto stale = sweep.stale;
+  Kokkos::parallel_for(
+      MPCFLOW_LABEL("membrane::flips_and_close"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
+      KOKKOS_LAMBDA(const Member& team) {
+        const int m = team.league_rank();
+        sweep.zero_counts(team, m);
+        if (c.s.unstable(m) != kStable) return;
+        for (int k = 0; k < n_sweeps; ++k) {
+          FlipParams<Real> q = p;
+          q.sweep += uint32_t(k);
+          sweep(team, m, q);
+          team.team_barrier();  // the next pass reads the patched topology
+        }
+        Kokkos::single(Kokkos::PerTeam(team), [&]() { stale(m) = 0; });
+        const SubstepClose<Real> sc{kick, lp.dt, max_step, nullptr, &ou};
+        c.template compute<kThermostat>(team, m, sc);
+      });
+  return sweep.counts();
 }
 
 template <class Real, class Space>

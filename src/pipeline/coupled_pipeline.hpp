@@ -7,8 +7,8 @@
 //              the bounce-back on the triangles moving x0 -> x (kernels/coupling/
 //              membrane_bounce_back.hpp); then the counting sort's scan and scatter
 //   impulses   the recorded bounce impulses folded into the vertex velocities
-//   flips      (every membrane.flip_every steps) a flip sweep whose accepted flips are vetoed when
-//              their tetrahedron holds a solvent particle (flip_veto.hpp)
+//   flips      (every membrane.flip_every steps) flip sweeps whose accepted flips are vetoed when
+//              their tetrahedron holds a solvent particle (flip_veto.hpp), and in the same launch
 //   finish     forces with the new bonds, closing half kick, stability check
 //   collision  SRD collision with the vertices as members of mass M_v (vertex_collision.hpp)
 //   leak check every run.sync_every steps (default 10): point-in-mesh against the labels, put back (leak_check.hpp);
@@ -66,7 +66,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
         profile_bins_("mpcflow::profile_bins", n_bins),
         label_("coupling::label", int(s.n_particles())),
         label_spare_("coupling::label2", int(s.n_particles())),
-        stage_({"membrane_md", "stream_bounce_count", "cell_sort", "bounce_impulses", "flip_sweep", "membrane_finish",
+        stage_({"membrane_md", "stream_bounce_count", "cell_sort", "bounce_impulses", "flips_and_finish",
                 "collision", "leak_check", "reorder", "observables", "leak_build"},
                s.run.sync_every > 0 ? s.run.sync_every : default_sync_every<Exec>()) {
     const double alpha = s.solvent.alpha_deg * M_PI / 180.0;
@@ -136,10 +136,10 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       stage_(2, [&] { solvent::finish_cell_list(exec, state_.cells); });
       collide_.step = step;
       if (overlap_) {
-        stage_(6, [&] { collide_beside(exec, step, leak_due(step)); });
+        stage_(5, [&] { collide_beside(exec, step, leak_due(step)); });
       } else {
         close_membranes(step, false);
-        stage_(6, [&] {
+        stage_(5, [&] {
           coupling::build_vertex_cell_list(Small(), ms_.x, shift_, grid_, vertex_cells_);
           solvent::srd_collision<Real, Wall, Thermo>(exec, state_.x, state_.v, state_.cells, shift_, grid_, wall_, collide_,
                                                      coupling::VertexMembers<Real, Exec>(ms_.v, vertex_cells_, Real(model_.mass)));
@@ -149,8 +149,8 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       throw InstabilityError("step " + std::to_string(step) + ": " + e.what());
     }
     counts_.particle_steps += state_.size();
-    if (leak_due(step)) stage_(7, [&] { leak_check(step); });
-    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(8, [&] { reorder(exec); });
+    if (leak_due(step)) stage_(6, [&] { leak_check(step); });
+    if (reorder_every_ > 0 && (step + 1) % uint32_t(reorder_every_) == 0) stage_(7, [&] { reorder(exec); });
     if (step % uint32_t(check_every_) == 0) check_state(step);
     last_step_ = step + 1;
     if (section_.snapshot_every > 0 && last_step_ % section_.snapshot_every == 0) snapshots_.take(snapshot(last_step_));
@@ -175,7 +175,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
   // descriptors, the flow field in membrane 0's frame and the particles on the wrong side.
   Sample sample() override {
     Sample out;
-    stage_(9, [&] {
+    stage_(8, [&] {
       sample_solvent(state_, profile_geom_, profile_bins_, out);
       // total momentum: solvent (mass 1) + vertices (mass M_v), conserved without wall and gravity
       auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ms_.v);
@@ -369,7 +369,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
       stage_.add(0, md_seconds);
     }
   }
-  // The bounce impulses, the flip sweep and the closing forces (stages 3-5): timed by stage_ in
+  // The bounce impulses, then the flip sweeps and the closing forces in one launch (stages 3-4): timed by stage_ in
   // a sequence of launches, by their own clock when run beside the collision.
   void close_membranes(uint32_t step, bool beside) {
     const auto run = [&](int k, auto&& f) {
@@ -386,16 +386,14 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                " membrane bounces overflowed the hit buffer of " + std::to_string(bounce_.hits.capacity()) +
                                " (solvent too fast near the membrane?)");
     });
-    if (dyn_->flip_due())
-      run(4, [&] {
-        const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
-        dyn_->flip_sweep(ms_, veto);
-      });
-    run(5, [&] { dyn_->finish_step(ms_); });
+    run(4, [&] {
+      const coupling::FlipVetoTest<Real, Exec> veto{ms_.x, state_.x, state_.cells.offset, state_.cells.members, shift_, grid_};
+      dyn_->flip_and_finish_step(ms_, veto);
+    });
   }
 
   // Host backends with two or more threads: the collision of the cells without vertices beside
-  // stages 3-5 and, on a leak-check step, the check's serial builds (overlap_membrane.hpp; the
+  // stages 3-4 and, on a leak-check step, the check's serial builds (overlap_membrane.hpp; the
   // builds read the vertices' positions and bonds, which the collision leaves alone), then the
   // cells with vertices.
   void collide_beside(const Exec& exec, uint32_t step, bool leak_builds) {
@@ -410,7 +408,7 @@ template <class Real, class Exec, class Wall, bool Thermo> class CoupledPipeline
                                        if (!leak_builds) return;
                                        Kokkos::Timer t;
                                        build_leak_structures();
-                                       stage_.add(10, t.seconds());
+                                       stage_.add(9, t.seconds());
                                      });
     }
   }

@@ -18,7 +18,8 @@
 //   dyn.finish_step(s);           // forces at s.x with the new bonds, closing half kick,
 //                                 // stability check; then s.f, s.v are current
 //   ... collision ...
-// dyn.step(s) does exactly these four (the flip sweep every flip_every steps).
+// dyn.flip_and_finish_step(s, veto) is the last two in one launch, bit for bit; dyn.step(s) does
+// begin_step, run_substeps and flip_and_finish_step (the flip sweep every flip_every steps).
 // Simple entry points with the old meaning: compute_forces(s) (once before the first step),
 // substep(s) (one closed substep), flip_sweep(s) outside a step (the next substep first
 // recomputes the forces of membranes with accepted flips).
@@ -101,13 +102,22 @@ template <class Real, class Space = ExecSpace> class MembraneDynamics {
     integrator_.finish(s, forces_);
     ++step_;
   }
+  // flip_sweep(s, veto) if flip_due(), then finish_step(s), bit for bit, in one launch: each
+  // cell's state is read once for both (membrane_substeps.hpp, flip_sweeps_and_close).
+  template <class Veto = membrane::NoFlipVeto>
+  membrane::FlipCount flip_and_finish_step(MembraneState<Real, Space>& s, Veto veto = Veto()) {
+    membrane::FlipCount c;
+    if (flip_due()) c = integrator_.flips_and_finish(s, forces_, flips_, m_.flip_sweeps, veto);
+    else integrator_.finish(s, forces_);
+    ++step_;
+    return c;
+  }
 
   // One collision step's membrane motion: substeps, then a flip sweep every flip_every steps.
   void step(MembraneState<Real, Space>& s) {
     begin_step(s);
     run_substeps(s);
-    if (flip_due()) flip_sweep(s);
-    finish_step(s);
+    flip_and_finish_step(s);
   }
 
   // The network's spring constant (a model key: a run continued from another run's state takes

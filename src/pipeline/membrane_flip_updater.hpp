@@ -2,7 +2,8 @@
 // Updaters of the membranes (HOOMD-blue's updaters): the bond-flip Monte Carlo sweep and the
 // target-volume ramp. Neither recomputes forces: an accepted flip marks its membrane's forces
 // stale, and the next force pass (MembraneIntegrator::finish or run) sees the new bonds.
-//   BondFlipUpdater::sweep(s)          one parallel sweep (bond_flip.hpp)
+//   BondFlipUpdater::sweep(s)          one parallel sweep (bond_flip.hpp); sweep_team, take_sweeps
+//                                      and add for a launch that runs sweeps with other work
 //   BondFlipUpdater::sweep(s, veto)    the same, with a device functor veto(edge, a, b, c, d)
 //                                      or veto(a, b, c, d) -> true rejects flipping bond ab
 //                                      (to cd) that the energy accepted, e.g. because a solvent
@@ -28,11 +29,22 @@ template <class Real, class Space = ExecSpace> class BondFlipUpdater {
 
   template <class Veto = membrane::NoFlipVeto>
   membrane::FlipCount sweep(MembraneState<Real, Space>& s, Veto veto = Veto()) {
-    const Space space;
-    const membrane::FlipParams<Real> fp{m_.seed, sweep_++, Real(m_.kBT), Real(m_.kappa), Real(m_.k_S), Real(m_.S0),
+    return add(membrane::bond_flip_sweep(Space(), sweep_team(s, veto), take_sweeps(1)));
+  }
+  // The parts of a sweep for a launch that runs it with other work (flip_sweeps_and_close):
+  // the team's functor, the parameters of the next n sweeps (then counted as done), and add()
+  // for their counts.
+  template <class Veto>
+  membrane::FlipSweepTeam<Real, Space, Veto> sweep_team(const MembraneState<Real, Space>& s, Veto veto) const {
+    return {s.topo, s.x, s.vertex_offset, s.triangle_offset, s.volume, s.volume0, s.forces_stale, scratch_, veto};
+  }
+  membrane::FlipParams<Real> take_sweeps(int n) {
+    const membrane::FlipParams<Real> fp{m_.seed, sweep_, Real(m_.kBT), Real(m_.kappa), Real(m_.k_S), Real(m_.S0),
                                         Real(m_.k_V), m_.tether<Real>(), m_.deg_min, m_.deg_max};
-    const auto c = membrane::bond_flip_sweep(space, s.topo, s.x, s.vertex_offset, s.triangle_offset, s.volume, s.volume0,
-                                             s.forces_stale, scratch_, fp, veto);
+    sweep_ += uint32_t(n);
+    return fp;
+  }
+  membrane::FlipCount add(const membrane::FlipCount& c) {
     total_ += c;
     return c;
   }

@@ -8,9 +8,11 @@
 //                               force evaluation and half kick to finish(), so that flips (and
 //                               the solvent's bounce-back) can come between
 //   finish(s, forces)           forces at the final positions and the closing half kick
+//   flips_and_finish(...)       a step's flip sweeps and finish() in one launch
 #include <sstream>
 #include <string>
 #include "kernels/membrane/membrane_substeps.hpp"
+#include "src/pipeline/membrane_flip_updater.hpp"
 #include "src/pipeline/membrane_forces.hpp"
 
 namespace mpcflow {
@@ -41,6 +43,24 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
     check(s, forces);
   }
   void finish(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces) { run(s, forces, 0, true); }
+  // n_sweeps flip sweeps, then finish(), in one launch (flip_sweeps_and_close): bit for bit the
+  // sweeps of `flips` and then finish().
+  template <class Veto>
+  membrane::FlipCount flips_and_finish(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces,
+                                       BondFlipUpdater<Real, Space>& flips, int n_sweeps, Veto veto) {
+    const membrane::LangevinParams<Real> lp{dt(), Real(m_.mass), Real(m_.gamma), Real(m_.kBT), m_.seed, substep_};
+    const Real max_step = Real(m_.max_step * m_.bond_length);
+    forces.cross_forces(s);  // positions only: the flips do not change them
+    const auto c = forces.functor(s);
+    const auto sweep = flips.sweep_team(s, veto);
+    const auto fp = flips.take_sweeps(n_sweeps);
+    const membrane::FlipCount n =
+        m_.gamma > 0 ? membrane::flip_sweeps_and_close<true>(Space(), c, sweep, fp, n_sweeps, lp, max_step)
+                     : membrane::flip_sweeps_and_close<false>(Space(), c, sweep, fp, n_sweeps, lp, max_step);
+    pending_ = false;
+    check(s, forces);
+    return flips.add(n);
+  }
 
  private:
   // The sync point: lowest failing vertex of each membrane (8 * local vertex + reason).
