@@ -62,9 +62,9 @@ void velocity_verlet_substeps(const Space& space, const CellForces<Real, Space>&
 
 // The step's flip sweeps (sweeps n_sweeps, numbered from p.sweep) and its closing force pass and
 // half kick, run(0, true), in one launch: bit for bit bond_flip_sweep n_sweeps times and then
-// velocity_verlet_substeps(0, true), but each cell's state is brought into the cache once for
-// both instead of once per launch (the closing pass of a launch of its own started cold: ~50 us
-// of a 500-vertex cell's ~150, more for many cells; bench/RESULTS.md). Returns the summed counts.
+// velocity_verlet_substeps(0, true), with one launch (and, for many cells, one pass over the
+// cells' state) fewer per step: 0-8% of the two launches' time in an A/B on one trajectory
+// (bench/RESULTS.md). Returns the summed counts.
 template <bool kThermostat, class Real, class Space, class Veto>
 FlipCount flip_sweeps_and_close(const Space& space, const CellForces<Real, Space>& c, const FlipSweepTeam<Real, Space, Veto>& sweep,
                                 FlipParams<Real> p, int n_sweeps, LangevinParams<Real> lp, Real max_step) {
