@@ -47,6 +47,15 @@ check "bulk run copies the scene" grep -q "bulk_equilibrium" "$tmp/bulk/scene.to
 check "bulk run writes timeseries.csv" test -s "$tmp/bulk/timeseries.csv"
 check "no partial files left" test -z "$(ls "$tmp/bulk" | grep partial)"
 
+# stderr not a terminal (a batch job's log): progress as whole lines every --progress-every seconds
+"$exe" run "$src/configs/bulk_equilibrium.toml" --out "$tmp/bulk_log" --steps 1500 --set run.warmup=10 \
+    --progress-every 0.01 2> "$tmp/bulk_log.err"
+check "a log gets progress lines with the ETA" grep -Eq '^\[mpcflow\] step [0-9]+/1510 \( *[0-9]+%\) .* steps/s  ETA [0-9]+ s$' "$tmp/bulk_log.err"
+check "a log's progress lines are whole lines (no carriage return)" bash -c "! grep -q $'\\r' '$tmp/bulk_log.err'"
+"$exe" run "$src/configs/bulk_equilibrium.toml" --out "$tmp/bulk_nolog" --steps 1500 --set run.warmup=10 \
+    --progress-every 0 2> "$tmp/bulk_nolog.err"
+check "--progress-every 0 prints no progress" bash -c "! grep -q 'ETA' '$tmp/bulk_nolog.err'"
+
 "$exe" run "$src/configs/poiseuille_slit.toml" --out "$tmp/slit" --steps 200 --set run.warmup=20 \
   --set box.lz=4 -q
 check "slit run exits 0" test $? -eq 0

@@ -1,5 +1,6 @@
 // mpcflow: command-line front end. Exit statuses: see exit_table below (also in --help and README).
 #include <unistd.h>
+#include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
@@ -47,17 +48,32 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-void print_progress(int64_t step, int64_t total, double rate) {
+// On a terminal one line, rewritten in place (end = '\r' before it); in a log, a line each time.
+void print_progress(int64_t step, int64_t total, double rate, bool in_place) {
   const double eta = rate > 0 ? (total - step) / rate : 0;
-  std::fprintf(stderr, "\r[mpcflow] step %lld/%lld (%3.0f%%)  %.0f steps/s  ETA %.0f s   ", (long long)step,
-               (long long)total, 100.0 * step / total, rate, eta);
+  std::fprintf(stderr, "%s[mpcflow] step %lld/%lld (%3.0f%%)  %.0f steps/s  ETA %.0f s%s", in_place ? "\r" : "",
+               (long long)step, (long long)total, 100.0 * step / total, rate, eta, in_place ? "   " : "\n");
   std::fflush(stderr);
+}
+// The progress of a run: in place on a terminal; into a log (stderr not a terminal) a line
+// every `every` seconds, so a batch job's log shows where it is and when it ends (0: never).
+mpcflow::Progress run_progress(bool quiet, double every) {
+  if (quiet) return {};
+  if (isatty(STDERR_FILENO)) return [](int64_t step, int64_t total, double rate) { print_progress(step, total, rate, true); };
+  if (!(every > 0)) return {};
+  return [every, next = every, start = std::chrono::steady_clock::now()](int64_t step, int64_t total, double rate) mutable {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (t < next && step < total) return;
+    next = t + every;
+    print_progress(step, total, rate, false);
+  };
 }
 
 struct RunOptions {
   std::string scene, out = "runs/out", resume, from, steps;
   std::vector<std::string> sets;
   bool quiet = false, overwrite = false;
+  double progress_every = 60;  // seconds between progress lines when stderr is not a terminal
 };
 
 int fail(int status, const std::string& what) {
@@ -186,7 +202,7 @@ int run_command(RunOptions o) {
           if (scene.run.checkpoint_every > 0 && done % scene.run.checkpoint_every == 0) checkpoint();
           return false;
         },
-        tty ? Progress(print_progress) : Progress());
+        run_progress(o.quiet, o.progress_every));
     if (tty) std::fprintf(stderr, "\n");
     checkpoint();
   } catch (const InstabilityError& e) {
@@ -290,6 +306,12 @@ int main(int argc, char** argv) {
                                     "the system's size or topology are rejected); writes to --out")
       ->type_name("DIR");
   run->add_flag("--quiet,-q", o.quiet, "no progress or summary on stderr");
+  run->add_option("--progress-every", o.progress_every,
+                  "seconds between progress lines (step, steps/s, ETA) when stderr is not a terminal, e.g. a batch "
+                  "job's log; 0: none (on a terminal the line is rewritten in place)")
+      ->type_name("SECONDS")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 
   std::string scene;
   std::vector<std::string> sets;
