@@ -48,7 +48,7 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-// On a terminal one line, rewritten in place (end = '\r' before it); in a log, a line each time.
+// On a terminal one line, rewritten in place ('\r' first); in a log, a whole line per call.
 void print_progress(int64_t step, int64_t total, double rate, bool in_place) {
   const double eta = rate > 0 ? (total - step) / rate : 0;
   std::fprintf(stderr, "%s[mpcflow] step %lld/%lld (%3.0f%%)  %.0f steps/s  ETA %.0f s%s", in_place ? "\r" : "",
