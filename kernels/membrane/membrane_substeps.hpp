@@ -72,7 +72,6 @@ FlipCount flip_sweeps_and_close(const Space& space, const CellForces<Real, Space
   using Member = typename Kokkos::TeamPolicy<Space>::member_type;
   const Real kick = Real(0.5) * lp.dt / lp.mass;
   const OuCoefficients<Real> ou(lp);
-  const auto stale = sweep.stale;
   Kokkos::parallel_for(
       MPCFLOW_LABEL("membrane::flips_and_close"), Kokkos::TeamPolicy<Space>(space, nm, membrane_team_size(space, nm)),
       KOKKOS_LAMBDA(const Member& team) {
@@ -85,7 +84,7 @@ FlipCount flip_sweeps_and_close(const Space& space, const CellForces<Real, Space
           sweep(team, m, q);
           team.team_barrier();  // the next pass reads the patched topology
         }
-        Kokkos::single(Kokkos::PerTeam(team), [&]() { stale(m) = 0; });
+        Kokkos::single(Kokkos::PerTeam(team), [&]() { sweep.stale(m) = 0; });
         const SubstepClose<Real> sc{kick, lp.dt, max_step, nullptr, &ou};
         c.template compute<kThermostat>(team, m, sc);
       });

@@ -57,9 +57,9 @@ void print_progress(int64_t step, int64_t total, double rate, bool in_place) {
 }
 // The progress of a run: in place on a terminal; into a log (stderr not a terminal) a line
 // every `every` seconds, so a batch job's log shows where it is and when it ends (0: never).
-mpcflow::Progress run_progress(bool quiet, double every) {
+mpcflow::Progress run_progress(bool quiet, bool tty, double every) {
   if (quiet) return {};
-  if (isatty(STDERR_FILENO)) return [](int64_t step, int64_t total, double rate) { print_progress(step, total, rate, true); };
+  if (tty) return [](int64_t step, int64_t total, double rate) { print_progress(step, total, rate, true); };
   if (!(every > 0)) return {};
   return [every, next = every, start = std::chrono::steady_clock::now()](int64_t step, int64_t total, double rate) mutable {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -202,7 +202,7 @@ int run_command(RunOptions o) {
           if (scene.run.checkpoint_every > 0 && done % scene.run.checkpoint_every == 0) checkpoint();
           return false;
         },
-        run_progress(o.quiet, o.progress_every));
+        run_progress(o.quiet, tty, o.progress_every));
     if (tty) std::fprintf(stderr, "\n");
     checkpoint();
   } catch (const InstabilityError& e) {

@@ -32,12 +32,11 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
 
   void run(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces, int n, bool close) {
     if (pending_ && n > 0) throw std::logic_error("membrane integrator: finish() the open substep first");
-    const membrane::LangevinParams<Real> lp{dt(), Real(m_.mass), Real(m_.gamma), Real(m_.kBT), m_.seed, substep_};
-    const Real max_step = Real(m_.max_step * m_.bond_length);
+    const auto lp = langevin();
     forces.cross_forces(s);
     const auto c = forces.functor(s);
-    if (m_.gamma > 0) membrane::velocity_verlet_substeps<true>(Space(), c, s.forces_stale, lp, max_step, n, close);
-    else membrane::velocity_verlet_substeps<false>(Space(), c, s.forces_stale, lp, max_step, n, close);
+    if (m_.gamma > 0) membrane::velocity_verlet_substeps<true>(Space(), c, s.forces_stale, lp, max_step(), n, close);
+    else membrane::velocity_verlet_substeps<false>(Space(), c, s.forces_stale, lp, max_step(), n, close);
     substep_ += uint32_t(n);
     pending_ = n > 0 ? !close : (pending_ && !close);
     check(s, forces);
@@ -48,21 +47,26 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
   template <class Veto>
   membrane::FlipCount flips_and_finish(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces,
                                        BondFlipUpdater<Real, Space>& flips, int n_sweeps, Veto veto) {
-    const membrane::LangevinParams<Real> lp{dt(), Real(m_.mass), Real(m_.gamma), Real(m_.kBT), m_.seed, substep_};
-    const Real max_step = Real(m_.max_step * m_.bond_length);
+    const auto lp = langevin();
     forces.cross_forces(s);  // positions only: the flips do not change them
     const auto c = forces.functor(s);
     const auto sweep = flips.sweep_team(s, veto);
     const auto fp = flips.take_sweeps(n_sweeps);
     const membrane::FlipCount n =
-        m_.gamma > 0 ? membrane::flip_sweeps_and_close<true>(Space(), c, sweep, fp, n_sweeps, lp, max_step)
-                     : membrane::flip_sweeps_and_close<false>(Space(), c, sweep, fp, n_sweeps, lp, max_step);
+        m_.gamma > 0 ? membrane::flip_sweeps_and_close<true>(Space(), c, sweep, fp, n_sweeps, lp, max_step())
+                     : membrane::flip_sweeps_and_close<false>(Space(), c, sweep, fp, n_sweeps, lp, max_step());
     pending_ = false;
     check(s, forces);
     return flips.add(n);
   }
 
  private:
+  // The next substep's integration parameters (its noise keyed by substep_), and the step limit.
+  membrane::LangevinParams<Real> langevin() const {
+    return {dt(), Real(m_.mass), Real(m_.gamma), Real(m_.kBT), m_.seed, substep_};
+  }
+  Real max_step() const { return Real(m_.max_step * m_.bond_length); }
+
   // The sync point: lowest failing vertex of each membrane (8 * local vertex + reason).
   void check(MembraneState<Real, Space>& s, MembraneForces<Real, Space>& forces) {
     forces.check_list();
@@ -81,7 +85,7 @@ template <class Real, class Space = ExecSpace> class MembraneIntegrator {
                                  "a position at or beyond the wall"};
     std::ostringstream os;
     os << "membrane unstable by substep " << substep_ << ": vertex " << i << " has " << what[int(why)]
-       << " (dt = " << dt() << ", step limit " << m_.max_step * m_.bond_length << ")";
+       << " (dt = " << dt() << ", step limit " << max_step() << ")";
     Vec3View<Real, Space> f("membrane::diag_f", s.n_vertices());
     View1<Real, Space> e("membrane::diag_e", s.n_vertices());
     double worst = -1;
